@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(boneless VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the per-frame decode is what the product is judged on.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BONELESS_BUILD_RENDER "Build the Vulkan renderer (runtime/)" ON)
+option(BONELESS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BONELESS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(BONELESS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(BONELESS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(CLI11 REQUIRED)
+include(cmake/cholmod.cmake)
+
+# Where tests look for ../shared/data (BONELESS_DATA overrides at run time).
+set(BONELESS_DEFAULT_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real test files")
+
+# Module order follows the dependency rules of DESIGN.md: core, then solver / mocap_io /
+# runtime (never each other), then prep, then cli.
+add_subdirectory(core)
+foreach(module mocap_io solver)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(BONELESS_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/CMakeLists.txt)
+  add_subdirectory(shaders)
+  add_subdirectory(runtime)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/prep/CMakeLists.txt)
+  add_subdirectory(prep)
+endif()
+add_subdirectory(cli)
+
+if(BONELESS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BONELESS_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,104 @@
+// Fork-join pool. A parallel_for publishes the job, bumps a generation counter and wakes the
+// workers; everyone (the caller too) takes chunks from an atomic counter until none is left.
+// Workers spin for a short while on the generation counter before sleeping, so the solver's
+// back-to-back level dispatches (tens of microseconds apart) do not pay for a futex wake.
+#include "core/thread_pool.h"
+
+#include <algorithm>
+
+namespace boneless {
+
+namespace {
+constexpr int kSpinIterations = 8000;  // roughly 50-300 us (pause latency varies by CPU) of spinning before sleeping
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+}  // namespace
+
+ThreadPool::ThreadPool(unsigned threads) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  workers_.reserve(threads - 1);
+  for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+}
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_.store(true);
+    generation_.fetch_add(1);
+  }
+  wake_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+void ThreadPool::run_chunks() {
+  const std::size_t chunks = (job_n_ + job_grain_ - 1) / job_grain_;
+  for (;;) {
+    std::size_t c = next_chunk_.fetch_add(1, std::memory_order_relaxed);
+    if (c >= chunks) break;
+    std::size_t begin = c * job_grain_;
+    std::size_t end = std::min(job_n_, begin + job_grain_);
+    try {
+      (*job_)(begin, end);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+  }
+}
+
+void ThreadPool::worker_loop() {
+  std::uint64_t seen = 0;
+  for (;;) {
+    std::uint64_t g = generation_.load(std::memory_order_acquire);
+    for (int i = 0; g == seen && i < kSpinIterations; ++i) {
+      cpu_relax();
+      g = generation_.load(std::memory_order_acquire);
+    }
+    if (g == seen) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+      g = generation_.load(std::memory_order_acquire);
+    }
+    seen = g;
+    if (stop_.load()) return;
+    run_chunks();
+    active_.fetch_sub(1, std::memory_order_acq_rel);
+  }
+}
+
+void ThreadPool::parallel_for(std::size_t n, std::size_t grain,
+                              const std::function<void(std::size_t, std::size_t)>& fn) {
+  if (n == 0) return;
+  const std::size_t threads = thread_count();
+  if (grain == 0) grain = std::max<std::size_t>(1, n / (4 * threads));
+  // Inline when there is one thread, one chunk, or when called from inside a running job.
+  bool expected = false;
+  if (threads == 1 || n <= grain || !busy_.compare_exchange_strong(expected, true)) {
+    for (std::size_t b = 0; b < n; b += grain) fn(b, std::min(n, b + grain));
+    return;
+  }
+  job_ = &fn;
+  job_n_ = n;
+  job_grain_ = grain;
+  error_ = nullptr;
+  next_chunk_.store(0, std::memory_order_relaxed);
+  active_.store(static_cast<unsigned>(workers_.size()), std::memory_order_relaxed);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+  }
+  wake_.notify_all();
+  run_chunks();
+  // Wait for the workers to leave the job before it goes out of scope.
+  while (active_.load(std::memory_order_acquire) != 0) cpu_relax();
+  job_ = nullptr;
+  std::exception_ptr error = error_;
+  busy_.store(false);
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace boneless

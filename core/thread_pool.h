@@ -1,0 +1,53 @@
+// A fixed pool of worker threads for fork-join loops. The solver dispatches one hierarchy
+// level (a few hundred vertices) at a time, so dispatch must cost microseconds: workers spin
+// briefly on a generation counter before sleeping, and the calling thread takes chunks too.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace boneless {
+
+class ThreadPool {
+ public:
+  // threads = total threads that run a parallel_for, the caller included; 0 picks
+  // std::thread::hardware_concurrency(). threads == 1 runs everything inline.
+  explicit ThreadPool(unsigned threads = 0);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  unsigned thread_count() const { return static_cast<unsigned>(workers_.size()) + 1; }
+
+  // Calls fn(begin, end) over disjoint chunks covering [0, n), each at most `grain` items
+  // (grain 0 = n / (4 * threads)), and returns when every chunk is done. The first exception
+  // thrown by fn is rethrown here after all chunks finish. Not reentrant: fn must not call
+  // parallel_for on the same pool (it would run inline, serially, which is still correct).
+  void parallel_for(std::size_t n, std::size_t grain, const std::function<void(std::size_t, std::size_t)>& fn);
+
+ private:
+  void worker_loop();
+  void run_chunks();
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> busy_{false};
+
+  // The job being run.
+  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  std::size_t job_n_ = 0, job_grain_ = 1;
+  std::atomic<std::size_t> next_chunk_{0};
+  std::atomic<unsigned> active_{0};
+  std::exception_ptr error_;
+  std::mutex error_mutex_;
+};
+
+}  // namespace boneless
