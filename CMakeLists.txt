@@ -36,8 +36,9 @@ set(BONELESS_DEFAULT_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "R
 # Module order follows the dependency rules of DESIGN.md: core, then solver / mocap_io /
 # runtime (never each other), then prep, then cli.
 add_subdirectory(core)
+# -DBONELESS_SKIP_<module>=ON leaves a module out (to build the rest while it is mid-edit).
 foreach(module mocap_io solver)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT BONELESS_SKIP_${module})
     add_subdirectory(${module})
   endif()
 endforeach()

@@ -1,7 +1,7 @@
 # The `boneless` executable. Subcommands register themselves (cli/command.h); they are
 # compiled into the executable itself so their static registrations are never dropped.
 set(cli_sources main.cpp)
-foreach(cmd inspect bake deform markers map accuracy play render export demo xparam complete shuffle fit_contours morph)
+foreach(cmd inspect generate bake deform markers map accuracy play render export demo xparam complete shuffle fit_contours morph)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
     list(APPEND cli_sources cmd_${cmd}.cpp)
   endif()

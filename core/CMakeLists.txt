@@ -15,6 +15,7 @@ add_library(boneless_core STATIC
   error.cpp
   mesh.cpp
   halfedge.cpp
+  humanoid.cpp
   thread_pool.cpp
   shapes.cpp
   ${BONELESS_CORE_IO_SOURCES})

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/halfedge.h"
+#include "core/humanoid.h"
 
 namespace boneless {
 
@@ -93,43 +94,7 @@ Mesh make_capsule(float radius, float height, int segments, int rings, int cap_r
 // ---------------------------------------------------------------- humanoid
 namespace {
 
-struct Capsule {
-  Vec3f a, b;
-  float ra, rb;  // radius at a and at b (a tapered capsule)
-};
-
-// The figure: 1.8 tall, feet on y = 0, facing +z, arms 40 degrees down from horizontal.
-const std::vector<Capsule>& humanoid_parts() {
-  static const std::vector<Capsule> parts = [] {
-    std::vector<Capsule> p;
-    auto add = [&](Vec3f a, Vec3f b, float ra, float rb) { p.push_back({a, b, ra, rb}); };
-    add({0, 0.98f, 0}, {0, 1.16f, 0.005f}, 0.15f, 0.14f);         // pelvis / abdomen
-    add({0, 1.16f, 0.005f}, {0, 1.38f, 0}, 0.14f, 0.16f);         // chest
-    add({0, 1.38f, 0}, {0, 1.52f, 0}, 0.09f, 0.055f);             // upper chest to neck
-    add({0, 1.50f, 0}, {0, 1.58f, 0.005f}, 0.055f, 0.05f);        // neck
-    add({0, 1.64f, 0.01f}, {0, 1.70f, 0.015f}, 0.095f, 0.085f);   // head
-    for (float side : {-1.0f, 1.0f}) {
-      Vec3f shoulder(side * 0.19f, 1.42f, 0);
-      Vec3f dir = Vec3f(side * std::cos(0.7f), -std::sin(0.7f), 0);
-      Vec3f elbow = shoulder + dir * 0.29f;
-      Vec3f wrist = elbow + dir * 0.26f;
-      add({side * 0.05f, 1.42f, 0}, shoulder, 0.07f, 0.06f);      // shoulder girdle
-      add(shoulder, elbow, 0.055f, 0.042f);                        // upper arm
-      add(elbow, wrist, 0.04f, 0.03f);                             // forearm
-      add(wrist, wrist + dir * 0.09f, 0.033f, 0.025f);             // hand
-      Vec3f hip(side * 0.09f, 0.94f, 0);
-      Vec3f knee(side * 0.10f, 0.52f, 0.01f);
-      Vec3f ankle(side * 0.10f, 0.09f, -0.01f);
-      add(hip, knee, 0.085f, 0.055f);                              // thigh
-      add(knee, ankle, 0.05f, 0.035f);                             // shin
-      add(ankle + Vec3f(0, -0.03f, -0.03f), Vec3f(side * 0.11f, 0.035f, 0.17f), 0.04f, 0.03f);  // foot
-    }
-    return p;
-  }();
-  return parts;
-}
-
-float capsule_distance(const Capsule& c, const Vec3f& p) {
+float capsule_distance(const HumanoidPart& c, const Vec3f& p) {
   Vec3f ab = c.b - c.a;
   float t = std::clamp((p - c.a).dot(ab) / ab.squaredNorm(), 0.0f, 1.0f);
   return (p - (c.a + t * ab)).norm() - (c.ra + t * (c.rb - c.ra));
@@ -143,7 +108,7 @@ float smooth_min(float a, float b, float k) {
 
 float humanoid_sdf(const Vec3f& p) {
   float d = 1e9f;
-  for (const Capsule& c : humanoid_parts()) d = smooth_min(d, capsule_distance(c, p), 0.03f);
+  for (const HumanoidPart& c : humanoid_parts()) d = smooth_min(d, capsule_distance(c, p), 0.03f);
   return d;
 }
 
@@ -278,39 +243,8 @@ Mesh make_humanoid(std::size_t target_vertices) {
 }
 
 std::vector<std::pair<std::string, std::uint32_t>> humanoid_landmarks(const Mesh& humanoid) {
-  // Plug-in-Gait-like marker set, as points near the skin of the figure above.
-  struct Landmark {
-    const char* name;
-    Vec3f at;
-  };
-  std::vector<Landmark> marks = {
-      {"HEAD", {0, 1.80f, 0.01f}},     {"LFHD", {0.05f, 1.72f, 0.09f}},  {"RFHD", {-0.05f, 1.72f, 0.09f}},
-      {"LBHD", {0.05f, 1.70f, -0.08f}}, {"RBHD", {-0.05f, 1.70f, -0.08f}}, {"C7", {0, 1.52f, -0.06f}},
-      {"T10", {0, 1.25f, -0.14f}},     {"CLAV", {0, 1.45f, 0.1f}},       {"STRN", {0, 1.3f, 0.16f}},
-      {"RBAK", {-0.1f, 1.32f, -0.13f}}, {"LASI", {0.1f, 1.0f, 0.12f}},   {"RASI", {-0.1f, 1.0f, 0.12f}},
-      {"LPSI", {0.05f, 1.02f, -0.14f}}, {"RPSI", {-0.05f, 1.02f, -0.14f}}};
   std::vector<std::pair<std::string, Vec3f>> all;
-  for (const Landmark& l : marks) all.push_back({l.name, l.at});
-  for (float side : {1.0f, -1.0f}) {
-    std::string s = side > 0 ? "L" : "R";
-    Vec3f shoulder(side * 0.19f, 1.42f, 0);
-    Vec3f dir = Vec3f(side * std::cos(0.7f), -std::sin(0.7f), 0);
-    Vec3f up_normal = Vec3f(side * std::sin(0.7f), std::cos(0.7f), 0);
-    Vec3f elbow = shoulder + dir * 0.29f, wrist = elbow + dir * 0.26f;
-    all.push_back({s + "SHO", shoulder + up_normal * 0.07f});
-    all.push_back({s + "UPA", shoulder + dir * 0.15f + Vec3f(0, 0, -0.05f)});
-    all.push_back({s + "ELB", elbow + Vec3f(0, 0, -0.045f)});
-    all.push_back({s + "FRM", elbow + dir * 0.13f + up_normal * 0.035f});
-    all.push_back({s + "WRA", wrist + Vec3f(0, 0, 0.03f)});
-    all.push_back({s + "WRB", wrist + Vec3f(0, 0, -0.03f)});
-    all.push_back({s + "FIN", wrist + dir * 0.1f});
-    all.push_back({s + "THI", Vec3f(side * 0.17f, 0.75f, 0.02f)});
-    all.push_back({s + "KNE", Vec3f(side * 0.10f, 0.52f, 0.07f)});
-    all.push_back({s + "TIB", Vec3f(side * 0.14f, 0.30f, 0.01f)});
-    all.push_back({s + "ANK", Vec3f(side * 0.14f, 0.09f, -0.01f)});
-    all.push_back({s + "HEE", Vec3f(side * 0.10f, 0.05f, -0.08f)});
-    all.push_back({s + "TOE", Vec3f(side * 0.11f, 0.04f, 0.2f)});
-  }
+  for (const HumanoidLandmark& l : humanoid_landmark_points()) all.push_back({l.name, l.rest});
   std::vector<std::pair<std::string, std::uint32_t>> out;
   std::vector<std::uint8_t> taken(humanoid.positions.size(), 0);
   for (const auto& [name, at] : all) {

@@ -17,11 +17,10 @@ function(boneless_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-foreach(module core mocap_io solver runtime prep cli)
+foreach(module core mocap_io solver runtime prep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET boneless_${module})
     add_subdirectory(${module})
   endif()
 endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-  # cli tests drive the built executable; they need no library target.
-endif()
+# cli tests drive the built `boneless` executable (its path comes in as BONELESS_EXE).
+add_subdirectory(cli)

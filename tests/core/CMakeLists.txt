@@ -1,5 +1,5 @@
 boneless_test(NAME core_test
-  SOURCES halfedge_test.cpp mesh_test.cpp shapes_test.cpp thread_pool_test.cpp atomic_file_test.cpp
+  SOURCES halfedge_test.cpp humanoid_test.cpp mesh_test.cpp shapes_test.cpp thread_pool_test.cpp atomic_file_test.cpp
   LIBS boneless::core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh_io.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/mesh_io.cmake)  # the mesh IO tests
