@@ -1,0 +1,24 @@
+# boneless::runtime: Vulkan renderer (offscreen + GLFW window), player loop, PNG / video / PC2
+# output. Depends on boneless::core only (never on solver or mocap_io).
+find_package(Vulkan REQUIRED)
+find_package(glfw3 REQUIRED)
+find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)
+
+add_library(boneless_runtime STATIC
+  camera.cpp
+  contact_shadow.cpp
+  image.cpp
+  normals.cpp
+  offscreen_renderer.cpp
+  overlay_text.cpp
+  renderer.cpp
+  renderer_base.cpp
+  vk_context.cpp
+  window_renderer.cpp)
+add_library(boneless::runtime ALIAS boneless_runtime)
+target_include_directories(boneless_runtime PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(boneless_runtime
+  PUBLIC boneless::core
+  PRIVATE boneless_shaders Vulkan::Vulkan glfw ${BONELESS_STB_LIBRARY} nlohmann_json::nlohmann_json Threads::Threads)
+# Vulkan structs are initialised as {sType} / {sType, pNext}: the rest is zero on purpose.
+target_compile_options(boneless_runtime PRIVATE -Wno-missing-field-initializers)

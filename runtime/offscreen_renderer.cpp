@@ -1,0 +1,110 @@
+// The offscreen target: one colour image and one host-visible readback buffer per frame in
+// flight; every frame is copied to its readback buffer in the frame's own command buffer.
+#include <cstring>
+
+#include "runtime/renderer_base.h"
+
+namespace boneless::runtime {
+namespace {
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
+
+class OffscreenRenderer final : public RendererBase {
+ public:
+  OffscreenRenderer(std::uint32_t width, std::uint32_t height, const RendererOptions& options)
+      : RendererBase(options) {
+    ContextOptions co;
+    co.validation = options.validation || options.synchronization_validation;
+    co.synchronization_validation = options.synchronization_validation;
+    auto ctx = std::make_unique<VkContext>(co);
+    ctx->pick_device(VK_NULL_HANDLE);
+    init(std::move(ctx), kColorFormat, {width, height});
+    create_targets();
+  }
+
+  ~OffscreenRenderer() override {
+    finish();
+    destroy_targets();
+    destroy_base();
+  }
+
+  RgbaImage read_pixels() override {
+    RgbaImage image;
+    if (last_slot_ < 0) return image;
+    vk_check(vkWaitForFences(device(), 1, &fences_[last_slot_], VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    image.width = extent_.width;
+    image.height = extent_.height;
+    image.pixels.resize(std::size_t(extent_.width) * extent_.height * 4);
+    std::memcpy(image.pixels.data(), readback_[last_slot_].mapped, image.pixels.size());
+    return image;
+  }
+
+  void resize(std::uint32_t width, std::uint32_t height) override {
+    if (width == 0 || height == 0) throw std::invalid_argument("Renderer::resize: zero size");
+    finish();
+    destroy_targets();
+    extent_ = {width, height};
+    create_depth_images();
+    create_targets();
+    last_slot_ = -1;
+  }
+
+ protected:
+  std::optional<TargetImage> acquire(int slot) override { return TargetImage{colors_[slot].image, colors_[slot].view}; }
+
+  void begin_target(VkCommandBuffer cmd, int slot, const TargetImage& image) override {
+    transition(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, 0,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  }
+
+  void end_target(VkCommandBuffer cmd, int slot, const TargetImage& image) override {
+    transition(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent_.width, extent_.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_[slot].buffer, 1, &region);
+    VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    b.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.buffer = readback_[slot].buffer;
+    b.size = VK_WHOLE_SIZE;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.bufferMemoryBarrierCount = 1;
+    dep.pBufferMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+  }
+
+ private:
+  void create_targets() {
+    for (int i = 0; i < kFramesInFlight; ++i) {
+      colors_[i] = ctx().create_image(extent_, kColorFormat,
+                                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+      readback_[i] = ctx().create_buffer(VkDeviceSize(extent_.width) * extent_.height * 4,
+                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    }
+  }
+  void destroy_targets() {
+    for (int i = 0; i < kFramesInFlight; ++i) {
+      ctx().destroy(colors_[i]);
+      ctx().destroy(readback_[i]);
+    }
+  }
+
+  std::array<Image, kFramesInFlight> colors_{};
+  std::array<Buffer, kFramesInFlight> readback_{};
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> make_offscreen_renderer(std::uint32_t width, std::uint32_t height,
+                                                  const RendererOptions& options) {
+  return std::make_unique<OffscreenRenderer>(width, height, options);
+}
+
+}  // namespace boneless::runtime

@@ -1,0 +1,44 @@
+// Test helpers for Vulkan tests: XDG_RUNTIME_DIR (the loader otherwise warns about Wayland),
+// and skipping with the reason when no Vulkan device exists on the machine.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "runtime/renderer.h"
+
+namespace boneless::test {
+
+inline void prepare_vulkan_env() {
+  if (!std::getenv("XDG_RUNTIME_DIR")) {
+    const std::string dir = (std::filesystem::temp_directory_path() / ("boneless-xdg-" + std::to_string(getuid()))).string();
+    std::filesystem::create_directories(dir);
+    ::chmod(dir.c_str(), 0700);
+    ::setenv("XDG_RUNTIME_DIR", dir.c_str(), 0);
+  }
+}
+
+// An offscreen renderer, or nullptr with the error message in `why` (no device).
+inline std::unique_ptr<runtime::Renderer> try_offscreen(std::uint32_t w, std::uint32_t h,
+                                                        const runtime::RendererOptions& options, std::string& why) {
+  prepare_vulkan_env();
+  try {
+    return runtime::Renderer::create(runtime::RenderTarget::kOffscreen, w, h, options);
+  } catch (const std::runtime_error& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+}  // namespace boneless::test
+
+// Creates `var` (an offscreen renderer) or skips the test when the machine has no Vulkan device.
+#define BONELESS_OFFSCREEN_OR_SKIP(var, w, h, options)                    \
+  std::string var##_why;                                                  \
+  auto var = ::boneless::test::try_offscreen((w), (h), (options), var##_why); \
+  if (!var) GTEST_SKIP() << "no Vulkan: " << var##_why
