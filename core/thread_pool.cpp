@@ -1,5 +1,7 @@
-// Fork-join pool. A parallel_for publishes the job, bumps a generation counter and wakes the
-// workers; everyone (the caller too) takes chunks from an atomic counter until none is left.
+// Fork-join pool. A parallel_for publishes the job, opens it, bumps a generation counter and
+// wakes the workers; everyone (the caller too) takes chunks from an atomic counter until none
+// is left. The caller returns once every chunk is done: a worker that wakes late finds the job
+// closed and goes back to waiting, so a descheduled worker never stalls a dispatch.
 // Workers spin for a short while on the generation counter before sleeping, so the solver's
 // back-to-back level dispatches (tens of microseconds apart) do not pay for a futex wake.
 #include "core/thread_pool.h"
@@ -47,6 +49,7 @@ void ThreadPool::run_chunks() {
       std::lock_guard<std::mutex> lock(error_mutex_);
       if (!error_) error_ = std::current_exception();
     }
+    chunks_done_.fetch_add(1, std::memory_order_release);
   }
 }
 
@@ -65,8 +68,11 @@ void ThreadPool::worker_loop() {
     }
     seen = g;
     if (stop_.load()) return;
-    run_chunks();
-    active_.fetch_sub(1, std::memory_order_acq_rel);
+    // seq_cst pairs with the caller's close: either the caller sees this entry and waits for
+    // it, or this worker sees the job closed and leaves it alone.
+    entered_.fetch_add(1);
+    if (open_.load()) run_chunks();
+    entered_.fetch_sub(1);
   }
 }
 
@@ -85,16 +91,25 @@ void ThreadPool::parallel_for(std::size_t n, std::size_t grain,
   job_n_ = n;
   job_grain_ = grain;
   error_ = nullptr;
+  const std::size_t chunks = (n + grain - 1) / grain;
   next_chunk_.store(0, std::memory_order_relaxed);
-  active_.store(static_cast<unsigned>(workers_.size()), std::memory_order_relaxed);
+  chunks_done_.store(0, std::memory_order_relaxed);
+  open_.store(true);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     generation_.fetch_add(1, std::memory_order_acq_rel);
   }
   wake_.notify_all();
   run_chunks();
-  // Wait for the workers to leave the job before it goes out of scope.
-  while (active_.load(std::memory_order_acquire) != 0) cpu_relax();
+  // Chunks taken by workers may still be running; a worker preempted mid-chunk must be waited
+  // for, so yield the core to it after a short spin.
+  for (int spins = 0; chunks_done_.load(std::memory_order_acquire) != chunks; ++spins) {
+    if (spins < 2000) cpu_relax(); else std::this_thread::yield();
+  }
+  open_.store(false);
+  for (int spins = 0; entered_.load() != 0; ++spins) {
+    if (spins < 2000) cpu_relax(); else std::this_thread::yield();
+  }
   job_ = nullptr;
   std::exception_ptr error = error_;
   busy_.store(false);

@@ -45,7 +45,12 @@ class ThreadPool {
   const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
   std::size_t job_n_ = 0, job_grain_ = 1;
   std::atomic<std::size_t> next_chunk_{0};
-  std::atomic<unsigned> active_{0};
+  std::atomic<std::size_t> chunks_done_{0};
+  // A worker takes part only while the job is open; the caller closes it once every chunk is
+  // done and then waits only for workers inside their entry check (never for a worker that
+  // the OS has not scheduled yet, which on a loaded machine can take milliseconds).
+  std::atomic<bool> open_{false};
+  std::atomic<unsigned> entered_{0};
   std::exception_ptr error_;
   std::mutex error_mutex_;
 };
