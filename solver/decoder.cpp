@@ -1,0 +1,200 @@
+// Per-frame decode of the mean-value hierarchy: dissertation chapter 6 ("The mesh is
+// reconstructed by first placing the marker vertices at the specified locations ... vertex split
+// and optimization ... optimization only once during the reconstruction procedure for an
+// intermediate mesh with about 3% of the vertices").
+#include "solver/decoder.h"
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/thread_pool.h"
+
+namespace boneless::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Best rigid motion (R, t) taking rest points p to targets q (Kabsch); translation only for
+// fewer than three points.
+void rigid_fit(const std::vector<Vec3d>& p, const std::vector<Vec3d>& q, Mat3d& r, Vec3d& t) {
+  const std::size_t n = p.size();
+  Vec3d cp = Vec3d::Zero(), cq = Vec3d::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    cp += p[k];
+    cq += q[k];
+  }
+  cp /= double(n);
+  cq /= double(n);
+  r.setIdentity();
+  if (n >= 3) {
+    Mat3d h = Mat3d::Zero();
+    for (std::size_t k = 0; k < n; ++k) h += (p[k] - cp) * (q[k] - cq).transpose();
+    Eigen::JacobiSVD<Mat3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3d d = Mat3d::Identity();
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
+    Mat3d cand = svd.matrixV() * d * svd.matrixU().transpose();
+    if (cand.allFinite()) r = cand;
+  }
+  t = cq - r * cp;
+}
+
+}  // namespace
+
+Decoder::Decoder(std::shared_ptr<const Rig> rig, DecoderSettings settings)
+    : rig_(std::move(rig)), settings_(settings) {
+  BONELESS_ASSERT(rig_ != nullptr, "decoder needs a rig");
+  if (settings_.threads != 1) pool_ = std::make_unique<ThreadPool>(settings_.threads);
+  const Hierarchy& h = rig_->hierarchy;
+  gn_ = std::make_unique<GaussNewtonSolver>(h.opt, h.markers, h.vertex_count);
+  fixed_.assign(rig_->marker_count(), 1);
+  reset();
+}
+
+Decoder::~Decoder() = default;
+
+void Decoder::reset() {
+  x_ = rig_->welded_positions;
+  last_good_ = x_;
+  out_ = rig_->mesh.positions;
+  have_previous_ = false;
+  report_ = FrameReport{};
+}
+
+void Decoder::replay(const EncodedSet& level) {
+  const std::size_t n = level.size();
+  auto body = [&](std::size_t b, std::size_t e) {
+    const Vec3d* pos = x_.data();
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t o = level.offsets[k];
+      x_[level.vertices[k]] = decode_vertex_indexed(level.kinds[k], level.weights.data() + o, level.coef[k],
+                                                    level.ring.data() + o, level.offsets[k + 1] - o, pos);
+    }
+  };
+  if (pool_ && n >= 512)
+    pool_->parallel_for(n, 256, body);
+  else
+    body(0, n);
+}
+
+void Decoder::fall_back(const std::string& reason) {
+  x_ = last_good_;
+  const auto& map = rig_->file_to_welded;
+  out_.resize(map.size());
+  for (std::size_t i = 0; i < map.size(); ++i) out_[i] = x_[map[i]].cast<float>();
+  report_.fell_back = true;
+  report_.reason = reason;
+}
+
+double Decoder::full_energy(std::span<const Vec3d> welded, std::span<const std::uint8_t> marker_fixed) {
+  if (!full_) full_ = std::make_unique<EncodedSet>(encode_mesh(rig_->welded_positions, rig_->welded_triangles));
+  std::vector<std::uint8_t> fixed(rig_->hierarchy.vertex_count, 0);
+  for (std::size_t k = 0; k < rig_->marker_count(); ++k)
+    if (k < marker_fixed.size() && marker_fixed[k]) fixed[rig_->hierarchy.markers[k]] = 1;
+  return energy(*full_, welded, fixed, pool_.get()) / (rig_->diagonal * rig_->diagonal);
+}
+
+const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<const std::uint8_t> valid) {
+  const auto t_start = Clock::now();
+  report_ = FrameReport{};
+  try {
+    const Rig& rig = *rig_;
+    const Hierarchy& h = rig.hierarchy;
+    const std::size_t nm = rig.marker_count();
+    if (targets.size() != nm || (!valid.empty() && valid.size() != nm)) {
+      fall_back("expected " + std::to_string(nm) + " marker targets");
+      report_.ms_total = ms_since(t_start);
+      return report_;
+    }
+    const double limit = 1e6 * rig.diagonal + 1e6;
+    std::vector<Vec3d> rest, goal;
+    for (std::size_t k = 0; k < nm; ++k) {
+      const Vec3d q = targets[k].cast<double>();
+      fixed_[k] = (valid.empty() || valid[k]) && q.allFinite() && q.cwiseAbs().maxCoeff() < limit;
+      if (fixed_[k]) {
+        rest.push_back(rig.welded_positions[h.markers[k]]);
+        goal.push_back(q);
+        ++report_.markers_fixed;
+      } else {
+        ++report_.markers_free;
+      }
+    }
+    if (report_.markers_fixed == 0) {
+      fall_back("no valid marker in this frame");
+      report_.ms_total = ms_since(t_start);
+      return report_;
+    }
+    // Base: markers at their targets, everything else rigidly with the markers.
+    Mat3d r;
+    Vec3d t;
+    rigid_fit(rest, goal, r, t);
+    for (std::uint32_t v : h.base) x_[v] = r * rig.welded_positions[v] + t;
+    for (std::size_t k = 0, j = 0; k < nm; ++k)
+      if (fixed_[k]) x_[h.markers[k]] = goal[j++];
+    report_.ms_place = ms_since(t_start);
+
+    auto t_stage = Clock::now();
+    for (std::size_t l = h.levels.size(); l-- > h.opt_level;) replay(h.levels[l]);
+    report_.ms_coarse = ms_since(t_stage);
+
+    t_stage = Clock::now();
+    const double norm = 1.0 / (rig.diagonal * rig.diagonal);
+    double g_start = gn_->energy(x_, fixed_, pool_.get());
+    if (settings_.warm_start && have_previous_) {
+      trial_ = x_;
+      for (std::uint32_t v : h.opt.vertices) trial_[v] = last_good_[v];
+      for (std::size_t k = 0, j = 0; k < nm; ++k)
+        if (fixed_[k]) trial_[h.markers[k]] = goal[j++];
+      const double g_warm = gn_->energy(trial_, fixed_, pool_.get());
+      if (std::isfinite(g_warm) && g_warm < g_start) {
+        for (std::uint32_t v : h.opt.vertices) x_[v] = trial_[v];
+        g_start = g_warm;
+        report_.warm_started = true;
+      }
+    }
+    GaussNewtonOptions gopt = settings_.gauss_newton;
+    gopt.absolute_tolerance = std::max(gopt.absolute_tolerance, 1e-14 / norm);
+    const GaussNewtonStats stats = gn_->solve(x_, fixed_, gopt, pool_.get());
+    report_.energy_opt_initial = stats.initial_energy * norm;
+    report_.energy_opt = stats.final_energy * norm;
+    report_.iterations = stats.iterations;
+    report_.line_search_steps = stats.line_search_steps;
+    report_.ms_optimise = ms_since(t_stage);
+    if (!stats.finite) {
+      fall_back("Gauss-Newton produced a non-finite value");
+      report_.ms_total = ms_since(t_start);
+      return report_;
+    }
+
+    t_stage = Clock::now();
+    for (std::size_t l = h.opt_level; l-- > 0;) replay(h.levels[l]);
+    bool finite = true;
+    for (const Vec3d& p : x_) finite &= p.allFinite() && p.cwiseAbs().maxCoeff() < 1e30;
+    report_.ms_fine = ms_since(t_stage);
+    if (!finite) {
+      fall_back("decode produced a non-finite position");
+      report_.ms_total = ms_since(t_start);
+      return report_;
+    }
+    if (settings_.full_energy) {
+      t_stage = Clock::now();
+      report_.energy = full_energy(x_, fixed_);
+      report_.ms_energy = ms_since(t_stage);
+    }
+    const auto& map = rig.file_to_welded;
+    out_.resize(map.size());
+    for (std::size_t i = 0; i < map.size(); ++i) out_[i] = x_[map[i]].cast<float>();
+    last_good_ = x_;
+    have_previous_ = true;
+  } catch (const std::exception& e) {
+    fall_back(std::string("solver error: ") + e.what());
+  } catch (...) {
+    fall_back("solver error");
+  }
+  report_.ms_total = ms_since(t_start);
+  return report_;
+}
+
+}  // namespace boneless::solver

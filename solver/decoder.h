@@ -1,0 +1,88 @@
+// The per-frame decoder (dissertation chapter 6, "vertex split and optimization"): markers go to
+// their targets, the remaining base vertices follow the best rigid fit of the markers, the
+// levels below the optimisation level are replayed (each vertex from its stored ring), Gauss-
+// Newton with line search runs on the optimisation level's own encoding, and the remaining
+// levels are replayed to full resolution. Levels are dispatched on the thread pool.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "solver/gauss_newton.h"
+#include "solver/rig.h"
+
+namespace boneless {
+class ThreadPool;
+}
+
+namespace boneless::solver {
+
+struct DecoderSettings {
+  unsigned threads = 1;  // total threads, the caller included (1 = no pool)
+  GaussNewtonOptions gauss_newton{.max_iterations = 6, .relative_tolerance = 2e-3};
+  bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
+  bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
+};
+
+struct FrameReport {
+  double energy = -1.0;             // G / diagonal^2 at full resolution; -1 when not computed
+  double energy_opt = 0.0;          // G / diagonal^2 at the optimisation level after Gauss-Newton
+  double energy_opt_initial = 0.0;  // same, before Gauss-Newton
+  int iterations = 0;               // accepted Gauss-Newton steps
+  int line_search_steps = 0;
+  double ms_place = 0, ms_coarse = 0, ms_optimise = 0, ms_fine = 0, ms_energy = 0, ms_total = 0;
+  std::uint32_t markers_fixed = 0;  // markers held at their targets this frame
+  std::uint32_t markers_free = 0;   // markers invalid or non-finite, solved as free vertices
+  bool warm_started = false;        // the previous pose was the better start
+  bool fell_back = false;           // the solve failed; positions are the last good pose
+  std::string reason;               // why it fell back
+};
+
+class Decoder {
+ public:
+  // Builds the per-frame state: factors the optimisation level's fixed Hessian (see
+  // gauss_newton.h). The rig must have come from bake_rig or load_rig.
+  explicit Decoder(std::shared_ptr<const Rig> rig, DecoderSettings settings = {});
+  ~Decoder();
+  Decoder(const Decoder&) = delete;
+  Decoder& operator=(const Decoder&) = delete;
+
+  // Decodes one frame. targets: one model-space position per marker (rig order); valid: one
+  // flag per marker, or empty for all valid. Markers flagged invalid or with a non-finite target
+  // are free vertices this frame. Never throws and never produces NaN: on failure (wrong counts,
+  // no usable marker, a non-finite result) the last good pose is kept and the report says
+  // fell_back. The returned report stays valid until the next decode.
+  const FrameReport& decode(std::span<const Vec3f> targets, std::span<const std::uint8_t> valid = {});
+
+  // The current pose in the file mesh's vertex order (rig mesh vertex count).
+  std::span<const Vec3f> positions() const { return out_; }
+  // The current pose on the welded vertices (double precision).
+  std::span<const Vec3d> welded_positions() const { return x_; }
+  const FrameReport& report() const { return report_; }
+  const Rig& rig() const { return *rig_; }
+
+  // Forgets the previous frame (warm start) and returns to the rest pose.
+  void reset();
+
+  // Normalised full-resolution G of welded positions, markers with fixed[k] != 0 excluded.
+  double full_energy(std::span<const Vec3d> welded, std::span<const std::uint8_t> marker_fixed);
+
+ private:
+  void replay(const EncodedSet& level);
+  void fall_back(const std::string& reason);
+
+  std::shared_ptr<const Rig> rig_;
+  DecoderSettings settings_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::unique_ptr<GaussNewtonSolver> gn_;
+  std::unique_ptr<EncodedSet> full_;
+  std::vector<Vec3d> x_, last_good_, trial_;
+  std::vector<Vec3f> out_;
+  std::vector<std::uint8_t> fixed_;
+  bool have_previous_ = false;
+  FrameReport report_;
+};
+
+}  // namespace boneless::solver

@@ -1,0 +1,62 @@
+// Rig bake: weld the file mesh, map the markers, build the mean-value hierarchy (chapter 6).
+#include "solver/rig.h"
+
+#include <set>
+
+#include "core/error.h"
+
+namespace boneless::solver {
+
+void Rig::derive() {
+  const std::size_t nf = mesh.vertex_count();
+  std::uint32_t count = 0;
+  for (std::uint32_t w : file_to_welded) count = std::max(count, w + 1);
+  welded_to_file.assign(count, kInvalidIndex);
+  for (std::uint32_t i = 0; i < nf; ++i)
+    if (welded_to_file[file_to_welded[i]] == kInvalidIndex) welded_to_file[file_to_welded[i]] = i;
+  welded_positions.resize(count);
+  for (std::uint32_t w = 0; w < count; ++w) welded_positions[w] = mesh.positions[welded_to_file[w]].cast<double>();
+  welded_triangles.clear();
+  welded_triangles.reserve(mesh.triangles.size());
+  for (const Tri& t : mesh.triangles) {
+    Tri w{file_to_welded[t[0]], file_to_welded[t[1]], file_to_welded[t[2]]};
+    if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) continue;
+    welded_triangles.push_back(w);
+  }
+  const float d = bounding_box(mesh.positions).diagonal();
+  diagonal = d > 0.0f ? double(d) : 1.0;
+}
+
+Rig bake_rig(const Mesh& mesh, std::span<const MarkerBinding> markers, const BakeOptions& options,
+             const std::string& file) {
+  if (mesh.triangles.empty()) throw InputError(file, "", "the mesh has no triangles");
+  Rig rig;
+  rig.mesh = mesh;
+  rig.mesh.face_labels.clear();
+  rig.mesh.label_names.clear();
+  const WeldedMesh welded = weld(mesh);
+  rig.file_to_welded = welded.map.file_to_welded;
+  rig.opt_fraction = options.opt_fraction;
+  rig.derive();
+  std::set<std::string> names;
+  std::vector<std::string> owner(rig.welded_positions.size());
+  std::vector<std::uint32_t> welded_markers;
+  for (const MarkerBinding& m : markers) {
+    if (m.name.empty()) throw InputError(file, "", "a marker has an empty name");
+    if (m.vertex >= mesh.vertex_count())
+      throw InputError(file, "", "marker '" + m.name + "' uses vertex " + std::to_string(m.vertex) +
+                                     " but the mesh has " + std::to_string(mesh.vertex_count()) + " vertices");
+    if (!names.insert(m.name).second) throw InputError(file, "", "marker name '" + m.name + "' appears twice");
+    const std::uint32_t w = rig.file_to_welded[m.vertex];
+    if (!owner[w].empty())
+      throw InputError(file, "", "markers '" + owner[w] + "' and '" + m.name + "' sit on the same vertex");
+    owner[w] = m.name;
+    rig.marker_names.push_back(m.name);
+    rig.marker_file_vertices.push_back(m.vertex);
+    welded_markers.push_back(w);
+  }
+  rig.hierarchy = build_hierarchy(rig.welded_positions, rig.welded_triangles, welded_markers, options);
+  return rig;
+}
+
+}  // namespace boneless::solver
