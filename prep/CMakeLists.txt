@@ -1,0 +1,12 @@
+# boneless::prep: offline stages. Marker placement (suggestion, mapping mocap markers onto a
+# mesh), glTF skinning ground truth and the accuracy harness, preview pictures.
+# Depends on boneless::core and boneless::solver only.
+add_library(boneless_prep STATIC
+  gltf_skinning.cpp
+)
+add_library(boneless::prep ALIAS boneless_prep)
+target_include_directories(boneless_prep PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(boneless_prep PUBLIC boneless::core)
+if(TARGET boneless_solver)
+  target_link_libraries(boneless_prep PUBLIC boneless::solver)
+endif()

@@ -1,0 +1,2 @@
+# Tests of boneless::prep. Generated-data tests run everywhere; `real` ones read ../shared/data.
+boneless_test(NAME prep_gltf_skinning_test SOURCES gltf_skinning_test.cpp LIBS boneless::prep)
