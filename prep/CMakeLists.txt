@@ -3,7 +3,7 @@
 # Depends on boneless::core and boneless::solver only.
 add_library(boneless_prep STATIC
   gltf_skinning.cpp
-)
+  marker_suggest.cpp)
 add_library(boneless::prep ALIAS boneless_prep)
 target_include_directories(boneless_prep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_prep PUBLIC boneless::core)
