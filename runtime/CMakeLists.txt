@@ -7,12 +7,17 @@ find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)
 add_library(boneless_runtime STATIC
   camera.cpp
   contact_shadow.cpp
+  frame_stats.cpp
   image.cpp
   normals.cpp
   offscreen_renderer.cpp
   overlay_text.cpp
+  player.cpp
+  point_cache.cpp
   renderer.cpp
   renderer_base.cpp
+  synthetic_source.cpp
+  video_writer.cpp
   vk_context.cpp
   window_renderer.cpp)
 add_library(boneless::runtime ALIAS boneless_runtime)

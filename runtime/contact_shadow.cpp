@@ -16,7 +16,7 @@ ShadowGrid compute_shadow_grid(std::span<const Vec3f> positions, float ground_y,
     min_x = std::min(min_x, positions[i].x()), max_x = std::max(max_x, positions[i].x());
     min_z = std::min(min_z, positions[i].z()), max_z = std::max(max_z, positions[i].z());
   }
-  const float margin = 1.5f * falloff;
+  const float margin = 2.5f * falloff;
   const float side = std::max(max_x - min_x, max_z - min_z) + 2.0f * margin;
   g.cell = std::max(side / kShadowGrid, 1e-6f);
   g.origin_x = 0.5f * (min_x + max_x) - 0.5f * kShadowGrid * g.cell;
@@ -34,22 +34,22 @@ ShadowGrid compute_shadow_grid(std::span<const Vec3f> positions, float ground_y,
   std::array<float, kShadowGrid * kShadowGrid> occ, tmp;
   for (int i = 0; i < kShadowGrid * kShadowGrid; ++i)
     occ[i] = std::isinf(height[i]) ? 0.0f : std::exp(-height[i] / falloff);
-  const float w[5] = {0.0702f, 0.2441f, 0.3714f, 0.2441f, 0.0702f};  // Gaussian, sigma ~1.1 cells
+  const float w[7] = {0.0366f, 0.1113f, 0.2168f, 0.2707f, 0.2168f, 0.1113f, 0.0366f};  // Gaussian, sigma 1.5 cells
   for (int z = 0; z < kShadowGrid; ++z)
     for (int x = 0; x < kShadowGrid; ++x) {
       float s = 0;
-      for (int k = -2; k <= 2; ++k) {
+      for (int k = -3; k <= 3; ++k) {
         const int xx = x + k;
-        if (xx >= 0 && xx < kShadowGrid) s += w[k + 2] * occ[z * kShadowGrid + xx];
+        if (xx >= 0 && xx < kShadowGrid) s += w[k + 3] * occ[z * kShadowGrid + xx];
       }
       tmp[z * kShadowGrid + x] = s;
     }
   for (int z = 0; z < kShadowGrid; ++z)
     for (int x = 0; x < kShadowGrid; ++x) {
       float s = 0;
-      for (int k = -2; k <= 2; ++k) {
+      for (int k = -3; k <= 3; ++k) {
         const int zz = z + k;
-        if (zz >= 0 && zz < kShadowGrid) s += w[k + 2] * tmp[zz * kShadowGrid + x];
+        if (zz >= 0 && zz < kShadowGrid) s += w[k + 3] * tmp[zz * kShadowGrid + x];
       }
       g.occlusion[z * kShadowGrid + x] = s;
     }

@@ -1,6 +1,6 @@
 // The ground's soft contact shadow: vertices are binned into a 32x32 grid on the ground plane
 // (xz); each cell keeps its lowest height above the ground, turned into an occlusion
-// exp(-height / falloff) and blurred (separable Gaussian). ground.frag samples it bilinearly.
+// exp(-height / falloff) and blurred (separable Gaussian, sigma 1.5 cells). ground.frag samples it bilinearly.
 // Cheap: one pass over at most ~65K sampled vertices plus a 1024-cell blur.
 #pragma once
 

@@ -36,7 +36,7 @@ struct Shading {
   float ambient = 0.22f, diffuse = 0.78f, specular = 0.18f, shininess = 48.0f;
   Vec3f background{0.13f, 0.14f, 0.16f};   // linear; the clear colour is its gamma encoding
   Vec3f ground_color{0.55f, 0.56f, 0.58f};
-  float shadow_strength = 0.75f;            // 0 disables the contact shadow
+  float shadow_strength = 0.85f;            // 0 disables the contact shadow
 };
 
 struct RendererOptions {

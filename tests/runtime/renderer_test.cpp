@@ -147,5 +147,166 @@ TEST(Renderer, OffscreenMatchesCpuRasterisation) {
   EXPECT_EQ(r->validation_warnings(), 0u);
 }
 
+
+double luminance(const RgbaImage& im, int x, int y) {
+  const std::uint8_t* p = im.at(x, y);
+  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+}
+
+// Pixel of a world point for the renderer's camera.
+Eigen::Vector2i project(const Camera& cam, const Vec3f& p, int w, int h) {
+  const Eigen::Vector4f c = cam.view_projection(float(w) / h) * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
+  return {int((c.x() / c.w() * 0.5f + 0.5f) * w), int((c.y() / c.w() * 0.5f + 0.5f) * h)};
+}
+
+TEST(Renderer, HundredFramesCleanUnderValidationAndSyncValidation) {
+  RendererOptions o;
+  o.validation = true;
+  o.synchronization_validation = true;
+  o.wireframe = true;
+  BONELESS_OFFSCREEN_OR_SKIP(r, 256, 192, o);
+  Mesh mesh = make_capsule(0.3f, 1.5f, 24, 12, 6);
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  const Camera cam = Camera::framing(bounding_box(mesh.positions));
+  std::vector<Vec3f> pos = mesh.positions;
+  for (int f = 0; f < 100; ++f) {
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      pos[i] = mesh.positions[i] + Vec3f(0.2f * std::sin(0.1f * f + mesh.positions[i].y()), 0, 0);
+    std::vector<Vec3f> markers = {pos[0], pos[pos.size() / 2]};
+    r->options().normals = f % 2 ? NormalsMode::kCompute : NormalsMode::kCpu;
+    r->set_overlay_text("frame " + std::to_string(f));
+    const FrameTimings t = r->draw(pos, markers, cam);
+    EXPECT_TRUE(t.presented);
+    if (f == 50) r->resize(200, 150);
+  }
+  EXPECT_FALSE(r->read_pixels().empty());
+  EXPECT_EQ(r->read_pixels().width, 200u);
+  EXPECT_EQ(r->validation_errors(), 0u);
+  EXPECT_EQ(r->validation_warnings(), 0u);
+}
+
+TEST(Renderer, ComputeNormalsMatchCpuNormals) {
+  BONELESS_OFFSCREEN_OR_SKIP(r, 256, 192, bare_options());
+  const Mesh mesh = test_mesh();
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  const Camera cam = Camera::framing(bounding_box(mesh.positions), 0.3f, 0.2f);
+  r->draw(mesh.positions, {}, cam);
+  const RgbaImage cpu = r->read_pixels();
+  r->options().normals = NormalsMode::kCompute;
+  r->draw(mesh.positions, {}, cam);
+  const RgbaImage gpu = r->read_pixels();
+  ASSERT_EQ(cpu.pixels.size(), gpu.pixels.size());
+  int worst = 0;
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i < cpu.pixels.size(); ++i) {
+    worst = std::max(worst, std::abs(int(cpu.pixels[i]) - int(gpu.pixels[i])));
+    lit += cpu.pixels[i] > 0;
+  }
+  EXPECT_GT(lit, cpu.pixels.size() / 10);
+  EXPECT_LE(worst, 2);
+  EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
+TEST(Renderer, ContactShadowDarkensGroundUnderTheMeshOnly) {
+  RendererOptions o;
+  o.validation = true;
+  BONELESS_OFFSCREEN_OR_SKIP(r, 320, 240, o);
+  Mesh mesh = make_icosphere(3, 0.5f);
+  for (Vec3f& p : mesh.positions) p.y() += 0.5f;  // resting on y = 0
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  r->set_ground_height(0.0f);
+  Camera cam = Camera::framing(bounding_box(mesh.positions), 0.0f, 0.9f);
+  r->draw(mesh.positions, {}, cam);
+  const RgbaImage with = r->read_pixels();
+  r->options().shading.shadow_strength = 0;
+  r->draw(mesh.positions, {}, cam);
+  const RgbaImage without = r->read_pixels();
+  // Just beside the contact point (in front of the sphere, towards the camera) and far away.
+  const Eigen::Vector2i near_px = project(cam, Vec3f(0, 0, 0.45f), 320, 240);
+  const Eigen::Vector2i far_px = project(cam, Vec3f(0.9f, 0, 0.4f), 320, 240);
+  ASSERT_TRUE(near_px.x() >= 0 && near_px.x() < 320 && near_px.y() >= 0 && near_px.y() < 240);
+  ASSERT_TRUE(far_px.x() >= 0 && far_px.x() < 320 && far_px.y() >= 0 && far_px.y() < 240);
+  EXPECT_LT(luminance(with, near_px.x(), near_px.y()), 0.93 * luminance(without, near_px.x(), near_px.y()));
+  EXPECT_NEAR(luminance(with, far_px.x(), far_px.y()), luminance(without, far_px.x(), far_px.y()), 1.0);
+  EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
+TEST(Renderer, MarkersAndWireframeAppearWhereExpected) {
+  RendererOptions o = bare_options();
+  BONELESS_OFFSCREEN_OR_SKIP(r, 320, 240, o);
+  const Mesh mesh = test_mesh();
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  const Camera cam = Camera::framing(bounding_box(mesh.positions), 0.6f, 0.35f);
+  const Vec3f marker = cam.target + 0.4f * (cam.eye() - cam.target);  // in front of the mesh
+  r->draw(mesh.positions, std::vector<Vec3f>{marker}, cam);
+  const RgbaImage im = r->read_pixels();
+  const Eigen::Vector2i m = project(cam, marker, 320, 240);
+  const std::uint8_t* p = im.at(m.x(), m.y());
+  EXPECT_GT(p[0], p[1]);
+  EXPECT_GT(p[1], p[2] + 40) << "marker discs are orange";
+  r->options().markers = false;
+  r->draw(mesh.positions, std::vector<Vec3f>{marker}, cam);
+  const RgbaImage plain = r->read_pixels();
+  EXPECT_NE(plain.at(m.x(), m.y())[2], p[2]);
+
+  if (!r->wireframe_supported()) GTEST_SKIP() << "device lacks fillModeNonSolid";
+  r->options().wireframe = true;
+  r->draw(mesh.positions, {}, cam);
+  const RgbaImage wire = r->read_pixels();
+  std::size_t darker = 0, inside = 0;
+  for (std::uint32_t y = 0; y < 240; ++y)
+    for (std::uint32_t x = 0; x < 320; ++x)
+      if (!is_background(plain, x, y)) {
+        ++inside;
+        darker += luminance(wire, x, y) + 20 < luminance(plain, x, y);
+      }
+  EXPECT_GT(darker, inside / 20) << "wire lines cover part of the surface";
+  EXPECT_LT(darker, inside) << "but not all of it";
+  EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
+TEST(Renderer, BaseColourTextureFollowsUvs) {
+  RendererOptions o = bare_options();
+  o.shading.specular = 0;
+  BONELESS_OFFSCREEN_OR_SKIP(r, 200, 200, o);
+  // A square facing +z, u across x: left half of the texture red, right half green.
+  Mesh quad;
+  quad.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  quad.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  quad.triangles = {Tri{0, 1, 2}, Tri{0, 2, 3}};
+  RgbaImage tex;
+  tex.width = 8;
+  tex.height = 2;
+  for (std::uint32_t y = 0; y < 2; ++y)
+    for (std::uint32_t x = 0; x < 8; ++x) {
+      const bool left = x < 4;
+      tex.pixels.insert(tex.pixels.end(), {std::uint8_t(left ? 255 : 0), std::uint8_t(left ? 0 : 255), 0, 255});
+    }
+  r->set_mesh(4, quad.triangles, quad.uvs, tex);
+  Camera cam = Camera::framing(bounding_box(quad.positions), 0.0f, 0.0f);
+  r->draw(quad.positions, {}, cam);
+  const RgbaImage im = r->read_pixels();
+  const Eigen::Vector2i left = project(cam, Vec3f(-0.6f, 0, 0), 200, 200);
+  const Eigen::Vector2i right = project(cam, Vec3f(0.6f, 0, 0), 200, 200);
+  EXPECT_GT(im.at(left.x(), left.y())[0], 100);
+  EXPECT_LT(im.at(left.x(), left.y())[1], 30);
+  EXPECT_GT(im.at(right.x(), right.y())[1], 100);
+  EXPECT_LT(im.at(right.x(), right.y())[0], 30);
+  EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
+TEST(Renderer, RejectsBadInput) {
+  BONELESS_OFFSCREEN_OR_SKIP(r, 64, 64, bare_options());
+  const Mesh mesh = make_icosphere(1);
+  EXPECT_THROW(r->draw(mesh.positions, {}, Camera{}), std::logic_error);  // no mesh yet
+  std::vector<Tri> bad = mesh.triangles;
+  bad[0][1] = static_cast<std::uint32_t>(mesh.vertex_count());
+  EXPECT_THROW(r->set_mesh(mesh.vertex_count(), bad, {}, {}), std::invalid_argument);
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  std::vector<Vec3f> fewer(mesh.positions.begin(), mesh.positions.end() - 1);
+  EXPECT_THROW(r->draw(fewer, {}, Camera{}), std::invalid_argument);
+  EXPECT_THROW(Renderer::create(RenderTarget::kOffscreen, 0, 10), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace boneless::runtime

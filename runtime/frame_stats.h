@@ -1,0 +1,47 @@
+// Per-frame playback statistics: what the player measured for each frame shown, a summary
+// (means, medians, 95th percentiles, dropped frames, frame rate) and a JSON dump.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace boneless::runtime {
+
+struct FrameStats {
+  std::size_t frame = 0;     // clip frame index shown
+  double source_ms = 0;      // FrameSource::produce on the worker (stream + decode ...)
+  double wait_ms = 0;        // main thread waiting for the worker (decode not hidden by render)
+  double normals_ms = 0;     // upload + normals in Renderer::draw
+  double render_ms = 0;      // the rest of Renderer::draw (GPU wait, record, submit, present)
+  double output_ms = 0;      // read-back + on_frame callback (render to file)
+  double total_ms = 0;       // wall time since the previous frame was shown
+  std::size_t dropped = 0;   // clip frames skipped just before this one (real-time catch-up)
+  std::vector<std::pair<std::string, double>> source_timings;  // the source's own breakdown
+};
+
+struct StatSummary {
+  double mean = 0, median = 0, p95 = 0, max = 0;
+};
+
+struct PlaybackSummary {
+  std::size_t frames = 0, dropped = 0;
+  double wall_s = 0, fps = 0;
+  StatSummary source_ms, wait_ms, normals_ms, render_ms, output_ms, total_ms;
+};
+
+// Summary over `frames`, skipping the first `warmup` frames for the timing statistics (all
+// frames count for `frames` and `dropped`). wall_s is supplied by the caller.
+PlaybackSummary summarize(const std::vector<FrameStats>& frames, double wall_s, std::size_t warmup = 0);
+
+// Several lines of text for the terminal at exit.
+std::string format_summary(const PlaybackSummary& summary);
+
+// {"summary": {...}, "frames": [{"frame":..,"source_ms":..,...,"source":{"decode":..}}, ...]}
+// through core/atomic_file.h. Throws InputError naming the path on failure.
+void write_stats_json(const std::filesystem::path& path, const std::vector<FrameStats>& frames,
+                      const PlaybackSummary& summary);
+
+}  // namespace boneless::runtime

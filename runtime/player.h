@@ -1,0 +1,63 @@
+// The player loop: a worker thread produces frame t+1 from the FrameSource (stream, decode ...)
+// while the main thread renders frame t. Paced to the clip's rate times a speed factor (real
+// time: late frames are dropped to catch up) or as fast as possible (render to file). Keys:
+// space pause, right/period step, R/home restart, +/- speed, M markers, W wireframe, Esc/Q quit.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "runtime/camera.h"
+#include "runtime/frame_source.h"
+#include "runtime/frame_stats.h"
+#include "runtime/renderer.h"
+
+namespace boneless::runtime {
+
+struct PlayerOptions {
+  bool real_time = true;   // false: every frame, as fast as possible
+  bool loop = false;       // restart at the end instead of returning
+  double speed = 1.0;      // playback speed factor (real time)
+  std::size_t first_frame = 0;
+  std::size_t end_frame = std::numeric_limits<std::size_t>::max();  // exclusive; clamped to the clip
+  std::size_t max_frames = 0;  // stop after this many frames shown (0: no limit)
+  bool overlay = true;         // statistics text on screen
+  std::size_t warmup_frames = 5;  // left out of the summary's timing statistics
+  std::optional<Camera> camera;   // default: framed on the source's bounds
+  // Called after each frame is drawn with its pixels (offscreen read-back): video / PNG output.
+  std::function<void(std::size_t frame, const RgbaImage& pixels)> on_frame;
+  // Called after each frame with (frames done, frames in the range).
+  std::function<void(std::size_t done, std::size_t total)> on_progress;
+};
+
+class Player {
+ public:
+  // The renderer's mesh must already be set (vertex count = the source's positions).
+  Player(Renderer& renderer, FrameSource& source, PlayerOptions options = {});
+
+  // Plays until the range ends (without loop), the window closes, Esc/Q, or max_frames.
+  // Rethrows exceptions from the source (worker thread), the renderer and the callbacks.
+  PlaybackSummary run();
+  const std::vector<FrameStats>& stats() const { return stats_; }
+
+  // What a key does (the window's keys go through here; tests may call it directly).
+  void handle_key(Key key);
+  bool paused() const { return paused_; }
+  double speed() const { return options_.speed; }
+
+ private:
+  std::string overlay_text(const FrameStats& last) const;
+
+  Renderer& renderer_;
+  FrameSource& source_;
+  PlayerOptions options_;
+  std::vector<FrameStats> stats_;
+  bool paused_ = false, step_ = false, restart_ = false, quit_ = false, rebase_ = false;
+  double smoothed_[5] = {0, 0, 0, 0, 0};
+  std::size_t dropped_total_ = 0, shown_ = 0, range_ = 0;
+};
+
+}  // namespace boneless::runtime
