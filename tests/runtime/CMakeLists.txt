@@ -2,3 +2,18 @@
 # reason when there is none. ASan: lavapipe "leaks" ~112 bytes at vkDestroyInstance once the
 # driver is unloaded (a false positive, see ENVIRONMENT.md), hence detect_leaks=0 on them.
 boneless_test(NAME runtime_renderer_test SOURCES renderer_test.cpp LIBS boneless::runtime boneless::core)
+boneless_test(NAME runtime_output_test SOURCES output_test.cpp LIBS boneless::runtime boneless::core)
+boneless_test(NAME runtime_player_test SOURCES player_test.cpp LIBS boneless::runtime boneless::core nlohmann_json::nlohmann_json)
+
+# The window path needs an X server: registered directly, wrapped in xvfb-run, label `window`.
+add_executable(runtime_window_test window_test.cpp)
+target_link_libraries(runtime_window_test PRIVATE boneless::runtime boneless::core GTest::gtest GTest::gtest_main)
+target_include_directories(runtime_window_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+find_program(BONELESS_XVFB_RUN xvfb-run)
+if(BONELESS_XVFB_RUN)
+  add_test(NAME runtime_window_test
+           COMMAND ${BONELESS_XVFB_RUN} -a -s "-screen 0 1280x720x24 -nolisten tcp"
+                   $<TARGET_FILE:runtime_window_test> --gtest_filter=Window.*)
+  set_tests_properties(runtime_window_test PROPERTIES LABELS window TIMEOUT 120
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

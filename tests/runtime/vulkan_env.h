@@ -1,9 +1,15 @@
 // Test helpers for Vulkan tests: XDG_RUNTIME_DIR (the loader otherwise warns about Wayland),
-// and skipping with the reason when no Vulkan device exists on the machine.
+// the installed ICD drivers kept loaded (RTLD_NODELETE) so that LeakSanitizer still sees the
+// ~112 bytes lavapipe keeps after vkDestroyInstance as reachable, and skipping with the reason
+// when no Vulkan device exists on the machine.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <dlfcn.h>
 #include <sys/stat.h>
+
+#include <fstream>
+#include <regex>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,7 +20,25 @@
 
 namespace boneless::test {
 
+inline void keep_vulkan_drivers_loaded() {
+  static const bool done = [] {
+    std::error_code ec;
+    for (const char* dir : {"/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d"}) {
+      for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+        std::ifstream in(entry.path());
+        const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::smatch m;
+        if (std::regex_search(json, m, std::regex("\"library_path\"\\s*:\\s*\"([^\"]+)\"")))
+          ::dlopen(m[1].str().c_str(), RTLD_LAZY | RTLD_NODELETE);
+      }
+    }
+    return true;
+  }();
+  (void)done;
+}
+
 inline void prepare_vulkan_env() {
+  keep_vulkan_drivers_loaded();
   if (!std::getenv("XDG_RUNTIME_DIR")) {
     const std::string dir = (std::filesystem::temp_directory_path() / ("boneless-xdg-" + std::to_string(getuid()))).string();
     std::filesystem::create_directories(dir);

@@ -1,0 +1,96 @@
+// The window target under a real X server (CI: xvfb-run): opens, presents 100 frames through
+// the swapchain, is resized, gives a non-empty screenshot, runs the player, closes cleanly,
+// all with zero validation errors and warnings.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "core/mesh.h"
+#include "core/shapes.h"
+#include "runtime/player.h"
+#include "runtime/synthetic_source.h"
+#include "vulkan_env.h"
+
+namespace boneless::runtime {
+namespace {
+
+std::unique_ptr<Renderer> open_window(std::uint32_t w, std::uint32_t h, const RendererOptions& o, std::string& why) {
+  boneless::test::prepare_vulkan_env();
+  if (!std::getenv("DISPLAY")) {
+    why = "no DISPLAY (run under xvfb-run)";
+    return nullptr;
+  }
+  try {
+    return Renderer::create(RenderTarget::kWindow, w, h, o);
+  } catch (const std::runtime_error& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+TEST(Window, PresentsResizesScreenshotsAndCloses) {
+  RendererOptions o;
+  o.validation = true;
+  o.vsync = false;
+  std::string why;
+  auto r = open_window(320, 240, o, why);
+  if (!r) GTEST_SKIP() << why;
+  const Mesh mesh = make_icosphere(3);
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  Camera cam = Camera::framing(bounding_box(mesh.positions));
+  int presented = 0;
+  for (int f = 0; f < 100; ++f) {
+    r->poll_events(cam);
+    if (f == 40) r->resize(400, 300);
+    if (f == 99) r->capture_next_frame();
+    r->set_overlay_text("frame " + std::to_string(f));
+    presented += r->draw(mesh.positions, std::vector<Vec3f>{mesh.positions[0]}, cam).presented;
+  }
+  EXPECT_GE(presented, 95);
+  EXPECT_EQ(r->width(), 400u);
+  EXPECT_EQ(r->height(), 300u);
+  const RgbaImage shot = r->read_pixels();
+  ASSERT_EQ(shot.width, 400u);
+  ASSERT_EQ(shot.height, 300u);
+  // The screenshot is the frame itself: the same scene rendered offscreen matches it.
+  RendererOptions oo;
+  oo.validation = true;
+  BONELESS_OFFSCREEN_OR_SKIP(off, 400, 300, oo);
+  off->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  off->set_overlay_text("frame 99");
+  off->draw(mesh.positions, std::vector<Vec3f>{mesh.positions[0]}, cam);
+  const RgbaImage ref = off->read_pixels();
+  ASSERT_EQ(ref.pixels.size(), shot.pixels.size());
+  double diff = 0;
+  std::size_t distinct_from_corner = 0;
+  for (std::size_t i = 0; i < ref.pixels.size(); i += 4) {
+    for (int k = 0; k < 3; ++k) diff += std::abs(int(ref.pixels[i + k]) - int(shot.pixels[i + k]));
+    distinct_from_corner += shot.pixels[i] != shot.pixels[0] || shot.pixels[i + 1] != shot.pixels[1];
+  }
+  EXPECT_LT(diff / (3.0 * 400 * 300), 1.0) << "window screenshot differs from the offscreen render";
+  EXPECT_GT(distinct_from_corner, std::size_t(400 * 300 / 4)) << "screenshot is not a flat image";
+  EXPECT_FALSE(r->should_close());
+  EXPECT_EQ(r->validation_errors(), 0u);
+  EXPECT_EQ(r->validation_warnings(), 0u);
+  r.reset();  // closes the window, destroys the swapchain and device
+}
+
+TEST(Window, PlayerRunsInTheWindow) {
+  RendererOptions o;
+  o.validation = true;
+  std::string why;
+  auto r = open_window(320, 240, o, why);
+  if (!r) GTEST_SKIP() << why;
+  WavingSource source(make_capsule(0.2f, 1.0f, 16, 8, 4), 40, 60.0, 40);
+  r->set_mesh(source.rest().vertex_count(), source.rest().triangles, {}, {});
+  PlayerOptions po;
+  po.max_frames = 40;
+  Player player(*r, source, po);
+  const PlaybackSummary s = player.run();
+  EXPECT_GT(s.frames, 0u);
+  EXPECT_EQ(s.frames + s.dropped, player.stats().back().frame + 1);
+  EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
+}  // namespace
+}  // namespace boneless::runtime
