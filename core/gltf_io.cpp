@@ -501,8 +501,10 @@ void check_json(std::string_view json, const std::string& file, std::size_t base
   try {
     nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end());
     (void)doc;
-  } catch (const nlohmann::json::parse_error& e) {
-    const std::size_t at = e.byte > 0 ? std::size_t(e.byte) - 1 : 0;
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error knows its byte; other errors (number overflow) are located at the start.
+    const auto* pe = dynamic_cast<const nlohmann::json::parse_error*>(&e);
+    const std::size_t at = pe && pe->byte > 0 ? std::size_t(pe->byte) - 1 : 0;
     std::string reason = e.what();
     if (binary) throw InputError(file, at_byte(base + at), "invalid JSON: " + reason);
     const std::int64_t line = 1 + std::count(json.begin(), json.begin() + std::ptrdiff_t(std::min(at, json.size())), '\n');
@@ -513,33 +515,41 @@ void check_json(std::string_view json, const std::string& file, std::size_t base
 }  // namespace
 
 GltfAsset read_gltf(const std::filesystem::path& path) {
-  const std::string file = path.string();
   const std::string bytes = detail::read_whole_file(path);
+  std::error_code ec;
+  std::filesystem::path folder = std::filesystem::absolute(path, ec).parent_path();
+  const bool glb_name = detail::to_lower(path.extension().string()) == ".glb";
+  return parse_gltf(bytes, path.string(), folder, glb_name);
+}
+
+GltfAsset parse_gltf(std::string_view bytes, const std::string& file, const std::filesystem::path& folder,
+                     bool expect_glb) {
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   std::string where_json;
   if (binary) {
     auto [at, len] = check_glb(bytes, file);
-    check_json(std::string_view(bytes).substr(at, len), file, at, true);
+    check_json(bytes.substr(at, len), file, at, true);
     where_json = "JSON chunk at " + at_byte(at);
   } else {
-    if (detail::to_lower(path.extension().string()) == ".glb")
-      throw InputError(file, at_byte(0), "not a GLB file (magic is not 'glTF')");
+    if (expect_glb) throw InputError(file, at_byte(0), "not a GLB file (magic is not 'glTF')");
     check_json(bytes, file, 0, false);
     where_json = "JSON";
   }
-  std::error_code ec;
-  std::filesystem::path folder = std::filesystem::absolute(path, ec).parent_path();
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&dummy_image_loader, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
   if (bytes.size() > 0xffffffffull) throw InputError(file, "", "file larger than 4 GiB");
-  if (binary)
-    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                     unsigned(bytes.size()), folder.string());
-  else
-    ok = loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), folder.string());
+  try {
+    if (binary)
+      ok = loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                       unsigned(bytes.size()), folder.string());
+    else
+      ok = loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), folder.string());
+  } catch (const std::exception& e) {
+    throw InputError(file, where_json, std::string("glTF could not be loaded: ") + e.what());
+  }
   auto one_line = [](std::string s) {
     for (char& c : s)
       if (c == '\n' || c == '\r') c = ' ';

@@ -10,6 +10,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/mesh.h"
@@ -99,6 +100,11 @@ struct GltfAsset {
 // container, JSON syntax, accessor out of bounds, index past the vertex count, missing
 // POSITION, attribute count mismatch, node hierarchy with cycles, ...
 GltfAsset read_gltf(const std::filesystem::path& path);
+
+// Same for bytes in memory: `name` is used in error messages, external buffers and images
+// resolve against `folder`; `expect_glb` refuses bytes without the GLB magic.
+GltfAsset parse_gltf(std::string_view bytes, const std::string& name, const std::filesystem::path& folder,
+                     bool expect_glb = false);
 
 // Writes one mesh as one node + one triangle primitive: POSITION (with min/max), NORMAL and
 // TEXCOORD_0 when present, uint32 indices; a material with the base-colour texture URI when

@@ -104,7 +104,9 @@ Mesh parse_binary(std::string_view bytes, const std::string& name, std::size_t o
   mesh.positions.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) {
     if (b.remaining() < 12) b.fail("file ends after " + count_text(i, nv, "vertices"));
+    const std::size_t at = b.offset();
     for (int k = 0; k < 3; ++k) mesh.positions[i][k] = b.read_unchecked<float>();
+    if (!mesh.positions[i].allFinite()) b.fail_at(at, "vertex " + std::to_string(i) + " is not finite (NaN or infinity)");
   }
   const std::size_t faces_at = b.offset();
   MeshFileStats face_stats = stats;

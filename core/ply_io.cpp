@@ -52,6 +52,7 @@ struct Property {
 
 struct Element {
   std::string name;
+  std::int64_t line = 0;  // of its header line
   std::uint64_t count = 0;
   std::vector<Property> props;
 };
@@ -136,6 +137,7 @@ struct Header {
   std::vector<Element> elements;
   std::size_t body_offset = 0;
   std::int64_t body_line = 1;
+  std::int64_t end_header_line = 1;
 };
 
 Header parse_header(std::string_view bytes, const std::string& name) {
@@ -152,6 +154,7 @@ Header parse_header(std::string_view bytes, const std::string& name) {
     }
     const std::string_view kw = c.token(false);
     if (kw == "end_header") {
+      h.end_header_line = c.line();
       c.next_line();
       break;
     }
@@ -166,6 +169,7 @@ Header parse_header(std::string_view bytes, const std::string& name) {
       // ignored
     } else if (kw == "element") {
       Element e;
+      e.line = c.line();
       e.name = std::string(c.token(false));
       std::int64_t n;
       if (e.name.empty() || !c.next_int(false, n)) c.fail_expected("the count of element '" + e.name + "'");
@@ -221,9 +225,10 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
       vertex_el = &e;
       nv = e.count;
     }
-  if (!vertex_el) throw InputError(name, "", "PLY file has no vertex element");
+  if (!vertex_el) throw InputError(name, at_line(h.end_header_line), "PLY file has no vertex element");
   int ix = find_prop(*vertex_el, {"x"}), iy = find_prop(*vertex_el, {"y"}), iz = find_prop(*vertex_el, {"z"});
-  if (ix < 0 || iy < 0 || iz < 0) throw InputError(name, "", "PLY vertex element lacks x, y or z");
+  if (ix < 0 || iy < 0 || iz < 0)
+    throw InputError(name, at_line(vertex_el->line), "PLY vertex element lacks x, y or z");
   int inx = find_prop(*vertex_el, {"nx"}), iny = find_prop(*vertex_el, {"ny"}), inz = find_prop(*vertex_el, {"nz"});
   int iu = find_prop(*vertex_el, {"u", "s", "texture_u", "texture_s"});
   int iv = find_prop(*vertex_el, {"v", "t", "texture_v", "texture_t"});
@@ -241,7 +246,7 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
       for (std::size_t i = 0; i < e.props.size(); ++i)
         if (e.props[i].list && (e.props[i].name == "vertex_indices" || e.props[i].name == "vertex_index"))
           list_prop = int(i);
-      if (list_prop < 0) throw InputError(name, "", "PLY face element has no vertex_indices list");
+      if (list_prop < 0) throw InputError(name, at_line(e.line), "PLY face element has no vertex_indices list");
     }
     if (is_vertex) {
       mesh.positions.resize(std::size_t(e.count));
@@ -307,7 +312,7 @@ void check_sizes(const Header& h, std::size_t body_bytes, const std::string& nam
     }
     need += per * static_cast<long double>(e.count);
     if (e.count > 0xfffffff0ull || need > static_cast<long double>(body_bytes) + 1)
-      throw InputError(name, "", "header declares " + std::to_string(e.count) + " " + e.name +
+      throw InputError(name, at_line(e.line), "header declares " + std::to_string(e.count) + " " + e.name +
                                      " elements, which cannot fit in the " + std::to_string(body_bytes) +
                                      " bytes after the header");
   }
