@@ -1,0 +1,14 @@
+# boneless::mocap_io: C3D and BVH readers (streaming), C3D writer, BVH forward kinematics,
+# marker streams, retargeting into model space, inspect summaries. Depends on boneless::core only.
+add_library(boneless_mocap_io STATIC
+  byte_source.cpp
+  c3d_reader.cpp
+  c3d_writer.cpp
+  bvh_reader.cpp
+  bvh_kinematics.cpp
+  marker_stream.cpp
+  retarget.cpp
+  inspect.cpp)
+add_library(boneless::mocap_io ALIAS boneless_mocap_io)
+target_include_directories(boneless_mocap_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(boneless_mocap_io PUBLIC boneless::core nlohmann_json::nlohmann_json)
