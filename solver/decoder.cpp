@@ -5,6 +5,7 @@
 #include "solver/decoder.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -50,6 +51,17 @@ Decoder::Decoder(std::shared_ptr<const Rig> rig, DecoderSettings settings)
   const Hierarchy& h = rig_->hierarchy;
   gn_ = std::make_unique<GaussNewtonSolver>(h.opt, h.markers, h.vertex_count);
   fixed_.assign(rig_->marker_count(), 1);
+  // Free base vertices follow the rigid fit of their nearest markers (rest distance).
+  for (std::uint32_t v : h.base) {
+    std::vector<std::pair<double, std::uint32_t>> d;
+    for (std::uint32_t k = 0; k < h.markers.size(); ++k)
+      d.push_back({(rig_->welded_positions[h.markers[k]] - rig_->welded_positions[v]).squaredNorm(), k});
+    std::sort(d.begin(), d.end());
+    std::vector<std::uint32_t> order;
+    for (const auto& e : d) order.push_back(e.second);
+    base_nearest_.push_back(std::move(order));
+  }
+  if (settings_.relax_sweeps > 0 || settings_.full_energy) full_encoding();
   reset();
 }
 
@@ -88,8 +100,62 @@ void Decoder::fall_back(const std::string& reason) {
   report_.reason = reason;
 }
 
+const EncodedSet& Decoder::full_encoding() {
+  if (!full_) {
+    full_ = std::make_unique<EncodedSet>(encode_mesh(rig_->welded_positions, rig_->welded_triangles));
+    // Vertices whose encoding amplifies ring motion (high above a thin ring) relax less, so the
+    // sweeps cannot amplify noise in the targets.
+    const EncodedSet& f = *full_;
+    relax_weight_.assign(f.size(), 0.0f);
+    auto body = [&](std::size_t b, std::size_t e) {
+      std::vector<Vec3d> ring;
+      for (std::size_t k = b; k < e; ++k) {
+        if (f.kinds[k] == EncodingKind::kNone) continue;
+        ring.clear();
+        for (std::uint32_t o = f.offsets[k]; o < f.offsets[k + 1]; ++o) ring.push_back(rig_->welded_positions[f.ring[o]]);
+        const double s = encoding_sensitivity(
+            f.kinds[k], std::span<const float>(f.weights.data() + f.offsets[k], f.valence(k)), f.coef[k], ring);
+        relax_weight_[k] = float(1.0 / std::max(1.0, s * s));
+      }
+    };
+    if (pool_)
+      pool_->parallel_for(f.size(), 4096, body);
+    else
+      body(0, f.size());
+  }
+  return *full_;
+}
+
+void Decoder::relax(int sweeps) {
+  const EncodedSet& full = full_encoding();
+  const std::size_t n = full.size();
+  const double omega = settings_.relax_damping;
+  trial_.resize(x_.size());
+  for (int s = 0; s < sweeps; ++s) {
+    auto body = [&](std::size_t b, std::size_t e) {
+      const Vec3d* pos = x_.data();
+      for (std::size_t k = b; k < e; ++k) {
+        const std::uint32_t v = full.vertices[k];
+        if (vertex_fixed_[v] || full.kinds[k] == EncodingKind::kNone) {
+          trial_[v] = pos[v];
+          continue;
+        }
+        const std::uint32_t o = full.offsets[k];
+        const Vec3d f = decode_vertex_indexed(full.kinds[k], full.weights.data() + o, full.coef[k], full.ring.data() + o,
+                                              full.offsets[k + 1] - o, pos);
+        trial_[v] = pos[v] + (omega * double(relax_weight_[k])) * (f - pos[v]);
+      }
+    };
+    if (pool_ && n >= 512)
+      pool_->parallel_for(n, 1024, body);
+    else
+      body(0, n);
+    x_.swap(trial_);
+  }
+}
+
 double Decoder::full_energy(std::span<const Vec3d> welded, std::span<const std::uint8_t> marker_fixed) {
-  if (!full_) full_ = std::make_unique<EncodedSet>(encode_mesh(rig_->welded_positions, rig_->welded_triangles));
+  full_encoding();
   std::vector<std::uint8_t> fixed(rig_->hierarchy.vertex_count, 0);
   for (std::size_t k = 0; k < rig_->marker_count(); ++k)
     if (k < marker_fixed.size() && marker_fixed[k]) fixed[rig_->hierarchy.markers[k]] = 1;
@@ -130,7 +196,25 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     Mat3d r;
     Vec3d t;
     rigid_fit(rest, goal, r, t);
-    for (std::uint32_t v : h.base) x_[v] = r * rig.welded_positions[v] + t;
+    {
+      constexpr std::size_t kLocalMarkers = 4;
+      std::vector<Vec3d> lp, lq;
+      for (std::size_t b = 0; b < h.base.size(); ++b) {
+        const std::uint32_t v = h.base[b];
+        lp.clear();
+        lq.clear();
+        for (std::uint32_t k : base_nearest_[b]) {
+          if (!fixed_[k]) continue;
+          lp.push_back(rig.welded_positions[h.markers[k]]);
+          lq.push_back(targets[k].cast<double>());
+          if (lp.size() == kLocalMarkers) break;
+        }
+        Mat3d lr;
+        Vec3d lt;
+        rigid_fit(lp, lq, lr, lt);
+        x_[v] = lr * rig.welded_positions[v] + lt;
+      }
+    }
     for (std::size_t k = 0, j = 0; k < nm; ++k)
       if (fixed_[k]) x_[h.markers[k]] = goal[j++];
     report_.ms_place = ms_since(t_start);
@@ -144,7 +228,10 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     double g_start = gn_->energy(x_, fixed_, pool_.get());
     if (settings_.warm_start && have_previous_) {
       trial_ = x_;
-      for (std::uint32_t v : h.opt.vertices) trial_[v] = last_good_[v];
+      // The previous pose, moved by the change of the markers' rigid fit since then.
+      const Mat3d dr = r * prev_r_.transpose();
+      const Vec3d dt = t - dr * prev_t_;
+      for (std::uint32_t v : h.opt.vertices) trial_[v] = dr * last_good_[v] + dt;
       for (std::size_t k = 0, j = 0; k < nm; ++k)
         if (fixed_[k]) trial_[h.markers[k]] = goal[j++];
       const double g_warm = gn_->energy(trial_, fixed_, pool_.get());
@@ -170,6 +257,11 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
 
     t_stage = Clock::now();
     for (std::size_t l = h.opt_level; l-- > 0;) replay(h.levels[l]);
+    if (settings_.relax_sweeps > 0) {
+      vertex_fixed_.assign(h.vertex_count, 0);
+      for (std::size_t k = 0; k < nm; ++k) vertex_fixed_[h.markers[k]] = fixed_[k];
+      relax(settings_.relax_sweeps);
+    }
     bool finite = true;
     for (const Vec3d& p : x_) finite &= p.allFinite() && p.cwiseAbs().maxCoeff() < 1e30;
     report_.ms_fine = ms_since(t_stage);
@@ -188,6 +280,8 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     for (std::size_t i = 0; i < map.size(); ++i) out_[i] = x_[map[i]].cast<float>();
     last_good_ = x_;
     have_previous_ = true;
+    prev_r_ = r;
+    prev_t_ = t;
   } catch (const std::exception& e) {
     fall_back(std::string("solver error: ") + e.what());
   } catch (...) {

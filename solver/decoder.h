@@ -24,6 +24,10 @@ struct DecoderSettings {
   GaussNewtonOptions gauss_newton{.max_iterations = 6, .relative_tolerance = 2e-3};
   bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
+  // Jacobi sweeps v_i <- F_i(V) with the full-resolution encoding after the last level: they
+  // damp the high-frequency error that vertex splits leave (about one level pass each).
+  int relax_sweeps = 2;
+  double relax_damping = 1.0;  // 1 = plain Jacobi
 };
 
 struct FrameReport {
@@ -71,6 +75,8 @@ class Decoder {
 
  private:
   void replay(const EncodedSet& level);
+  void relax(int sweeps);
+  const EncodedSet& full_encoding();
   void fall_back(const std::string& reason);
 
   std::shared_ptr<const Rig> rig_;
@@ -78,7 +84,12 @@ class Decoder {
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<GaussNewtonSolver> gn_;
   std::unique_ptr<EncodedSet> full_;
+  std::vector<float> relax_weight_;  // per full-resolution entry: 1 / max(1, sensitivity)
   std::vector<Vec3d> x_, last_good_, trial_;
+  std::vector<std::uint8_t> vertex_fixed_;  // per welded vertex, this frame
+  std::vector<std::vector<std::uint32_t>> base_nearest_;  // per base vertex: markers by rest distance
+  Mat3d prev_r_ = Mat3d::Identity();
+  Vec3d prev_t_ = Vec3d::Zero();
   std::vector<Vec3f> out_;
   std::vector<std::uint8_t> fixed_;
   bool have_previous_ = false;

@@ -235,4 +235,13 @@ Vec3d decode_vertex_jacobian_indexed(EncodingKind kind, const float* weights, co
                      jac);
 }
 
+double encoding_sensitivity(EncodingKind kind, std::span<const float> weights, const Vec3f& coef,
+                            std::span<const Vec3d> ring) {
+  std::vector<Mat3d> jac(ring.size());
+  decode_vertex_jacobian(kind, weights, coef, ring, jac);
+  double s = 0.0;
+  for (const Mat3d& j : jac) s += j.norm();
+  return s / std::sqrt(3.0);
+}
+
 }  // namespace boneless::solver

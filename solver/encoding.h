@@ -68,6 +68,13 @@ Vec3d decode_vertex_jacobian_indexed(EncodingKind kind, const float* weights, co
                                      const std::uint32_t* ring, std::uint32_t m, const Vec3d* positions,
                                      Mat3d* jac);
 
+// How much the decoded position moves per unit of ring motion: sum_j ||dF/dq_j||_F / sqrt(3),
+// about 1 for a well-shaped ring (the weights alone), large when the vertex sits high above a
+// small or thin ring. The bake keeps such vertices for a later level (or the base), so the
+// rounding of marker targets is not amplified on the way down.
+double encoding_sensitivity(EncodingKind kind, std::span<const float> weights, const Vec3f& coef,
+                            std::span<const Vec3d> ring);
+
 // Planar mean-value coordinates of point x against the closed polygon `poly` (Floater 2003,
 // signed-angle form of Hormann & Floater 2006, so non-convex and star-less polygons work).
 // Returns false (and leaves `w` unspecified) when x lies on the outline or the sum vanishes.

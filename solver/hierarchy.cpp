@@ -34,6 +34,8 @@ void EncodedSet::push(std::uint32_t v, std::span<const std::uint32_t> ring_ids, 
 namespace {
 
 constexpr double kEdgeLengthWeight = 0.1;
+// Vertices whose encoding would amplify ring motion more than this stay for a later level.
+constexpr double kMaxSensitivity = 2.5;
 
 struct Quadric {
   Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
@@ -47,11 +49,16 @@ double collapse_cost(const Quadric& qv, const Quadric& qu, const Vec3d& pv, cons
   return (area > 0.0 ? qem / area : 0.0) + kEdgeLengthWeight * (pv - pu).squaredNorm();
 }
 
-VertexEncoding encode_in(const CollapseMesh& cm, std::uint32_t v, std::span<const std::uint32_t> ring, bool boundary) {
+VertexEncoding encode_in(const CollapseMesh& cm, std::uint32_t v, std::span<const std::uint32_t> ring, bool boundary,
+                         bool check_sensitivity = false) {
   thread_local std::vector<Vec3d> pos;
   pos.resize(ring.size());
   for (std::size_t k = 0; k < ring.size(); ++k) pos[k] = cm.position(ring[k]);
-  return encode_vertex(cm.position(v), pos, boundary);
+  VertexEncoding enc = encode_vertex(cm.position(v), pos, boundary);
+  if (check_sensitivity && enc.kind != EncodingKind::kNone &&
+      encoding_sensitivity(enc.kind, enc.weights, enc.coef, pos) > kMaxSensitivity)
+    enc.kind = EncodingKind::kNone;
+  return enc;
 }
 
 void run_chunks(ThreadPool* pool, std::size_t n, std::size_t chunk, const std::function<void(std::size_t, std::size_t)>& fn) {
@@ -173,7 +180,7 @@ Hierarchy build_hierarchy(std::span<const Vec3d> positions, std::span<const Tri>
         u = best_collapse(v, ring, c);
         if (u == kInvalidIndex) continue;
       }
-      const VertexEncoding enc = encode_in(cm, v, ring, boundary);
+      const VertexEncoding enc = encode_in(cm, v, ring, boundary, true);
       if (enc.kind == EncodingKind::kNone) continue;
       removed.push(v, ring, enc);
       quadrics[u].q += quadrics[v].q;

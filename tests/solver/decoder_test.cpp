@@ -1,0 +1,164 @@
+// Decoder on generated meshes: rigid motions reproduce the moved mesh, invalid markers are
+// solved free, failures keep the last good pose, threads do not change the result, and the
+// walk cycle decodes with a small G and no folds.
+#include "solver/decoder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/humanoid_scene.h"
+#include "solver/laplacian_baseline.h"
+#include "solver/solver_test_util.h"
+
+namespace boneless::solver {
+namespace {
+
+std::shared_ptr<const Rig> bake(const Mesh& mesh, const std::vector<MarkerBinding>& markers, double opt = 0.03) {
+  BakeOptions o;
+  o.opt_fraction = opt;
+  o.threads = 2;
+  return std::make_shared<const Rig>(bake_rig(mesh, markers, o));
+}
+
+// Max vertex error of decoding a rigid motion of the rest marker positions, over `trials`
+// random motions, relative to the bounding-box diagonal.
+double rigid_error(const std::shared_ptr<const Rig>& rig, int trials, unsigned threads) {
+  std::mt19937 rng(5);
+  DecoderSettings s;
+  s.threads = threads;
+  Decoder dec(rig, s);
+  double worst = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    const Eigen::Isometry3d m = test::random_rigid(rng, rig->diagonal);
+    std::vector<Vec3f> targets;
+    for (std::uint32_t v : rig->marker_file_vertices) targets.push_back((m * rig->mesh.positions[v].cast<double>()).cast<float>());
+    const FrameReport& r = dec.decode(targets);
+    EXPECT_FALSE(r.fell_back) << r.reason;
+    const auto out = dec.positions();
+    for (std::size_t i = 0; i < out.size(); ++i)
+      worst = std::max(worst, (out[i].cast<double>() - m * rig->mesh.positions[i].cast<double>()).norm());
+  }
+  return worst / rig->diagonal;
+}
+
+TEST(Decoder, RigidMotionReproducesTheMovedMeshClosed) {
+  const auto scene = test::make_humanoid_scene(5000);
+  const auto rig = bake(scene.mesh, scene.markers);
+  EXPECT_GT(rig->hierarchy.levels.size(), 5u);
+  EXPECT_LT(rig->hierarchy.opt.size(), scene.mesh.vertex_count() / 10);
+  EXPECT_LT(rigid_error(rig, 4, 1), 1e-6);
+}
+
+TEST(Decoder, RigidMotionReproducesTheMovedMeshOpen) {
+  const Mesh cap = test::open_cap(4);
+  const auto rig = bake(cap, test::bindings(test::farthest_points(cap, 12)));
+  std::size_t boundary_encodings = 0;
+  for (const auto& level : rig->hierarchy.levels)
+    for (EncodingKind k : level.kinds) boundary_encodings += k == EncodingKind::kBoundary;
+  EXPECT_GT(boundary_encodings, 10u) << "boundary vertices should be removed through the boundary variant";
+  EXPECT_LT(rigid_error(rig, 4, 2), 1e-6);
+}
+
+TEST(Decoder, ThreadCountDoesNotChangeTheResult) {
+  const auto scene = test::make_humanoid_scene(5000);
+  const auto rig = bake(scene.mesh, scene.markers);
+  DecoderSettings one, two;
+  two.threads = 2;
+  Decoder a(rig, one), b(rig, two);
+  for (double t : {0.1, 0.3}) {
+    const auto targets = scene.targets(t);
+    a.decode(targets);
+    b.decode(targets);
+    ASSERT_EQ(a.positions().size(), b.positions().size());
+    for (std::size_t i = 0; i < a.positions().size(); ++i) ASSERT_EQ(a.positions()[i], b.positions()[i]) << i;
+  }
+}
+
+TEST(Decoder, WalkCycleHasSmallEnergyAndNoFolds) {
+  const auto scene = test::make_humanoid_scene(8000);
+  const auto rig = bake(scene.mesh, scene.markers);
+  DecoderSettings s;
+  s.full_energy = true;
+  Decoder dec(rig, s);
+  for (int f = 0; f < 10; ++f) {
+    const auto targets = scene.targets(0.11 * f);
+    const FrameReport& r = dec.decode(targets);
+    ASSERT_FALSE(r.fell_back) << r.reason;
+    EXPECT_LE(r.energy, 1e-3) << "frame " << f;
+    EXPECT_LE(r.energy_opt, r.energy_opt_initial);
+    EXPECT_EQ(test::count_folds(scene.mesh.positions, dec.positions(), scene.mesh.triangles), 0u) << "frame " << f;
+    for (std::size_t k = 0; k < targets.size(); ++k)
+      EXPECT_EQ(dec.positions()[scene.markers[k].vertex], targets[k]) << "markers sit on their targets";
+  }
+}
+
+TEST(Decoder, InvalidAndNonFiniteMarkersAreSolvedFree) {
+  const auto scene = test::make_humanoid_scene(5000);
+  const auto rig = bake(scene.mesh, scene.markers);
+  DecoderSettings s;
+  s.full_energy = true;
+  Decoder dec(rig, s);
+  auto targets = scene.targets(0.4);
+  const FrameReport full = dec.decode(targets);
+  const double g_full = full.energy;
+  dec.reset();
+  std::vector<std::uint8_t> valid(targets.size(), 1);
+  for (std::size_t k = 0; k < targets.size(); k += 5) valid[k] = 0;  // 20 % flagged invalid
+  targets[1] = Vec3f(NAN, 0, 0);
+  targets[2] = Vec3f(INFINITY, 1, 1);
+  const FrameReport& r = dec.decode(targets, valid);
+  EXPECT_FALSE(r.fell_back) << r.reason;
+  EXPECT_EQ(r.markers_free, 10u);
+  EXPECT_EQ(r.markers_fixed, 30u);
+  for (const Vec3f& p : dec.positions()) ASSERT_TRUE(p.allFinite());
+  // A free marker lands near where its joint carries it (within a tenth of the diagonal).
+  const auto truth = scene.targets(0.4);
+  for (std::size_t k : {0u, 1u, 2u, 5u}) {
+    const double err = (dec.positions()[scene.markers[k].vertex] - truth[k]).norm() / rig->diagonal;
+    EXPECT_LT(err, 0.1) << scene.markers[k].name;
+  }
+  EXPECT_LT(r.energy, 10.0 * g_full + 1e-4);
+}
+
+TEST(Decoder, FailuresKeepTheLastGoodPose) {
+  const auto scene = test::make_humanoid_scene(5000);
+  const auto rig = bake(scene.mesh, scene.markers);
+  Decoder dec(rig);
+  dec.decode(scene.targets(0.2));
+  const std::vector<Vec3f> good(dec.positions().begin(), dec.positions().end());
+  std::vector<Vec3f> nan_targets(scene.markers.size(), Vec3f(NAN, NAN, NAN));
+  const FrameReport& r1 = dec.decode(nan_targets);
+  EXPECT_TRUE(r1.fell_back);
+  EXPECT_FALSE(r1.reason.empty());
+  EXPECT_TRUE(std::equal(good.begin(), good.end(), dec.positions().begin()));
+  const std::vector<Vec3f> too_few(3, Vec3f::Zero());
+  EXPECT_TRUE(dec.decode(too_few).fell_back);
+  EXPECT_TRUE(std::equal(good.begin(), good.end(), dec.positions().begin()));
+  // Absurdly far targets: either solved or refused, never NaN.
+  std::vector<Vec3f> far = scene.targets(0.2);
+  far[3] = Vec3f(1e30f, 0, 0);
+  dec.decode(far);
+  for (const Vec3f& p : dec.positions()) ASSERT_TRUE(p.allFinite());
+}
+
+TEST(Decoder, BeatsTheLaplacianBaselineOnALargeRotation) {
+  const auto scene = test::make_humanoid_scene(5000);
+  std::vector<std::uint32_t> ids;
+  for (const auto& m : scene.markers) ids.push_back(m.vertex);
+  const auto rig = bake(scene.mesh, scene.markers);
+  const auto targets = test::rotate_limb(scene.mesh, ids, 0.45);
+  DecoderSettings s;
+  s.full_energy = true;
+  Decoder dec(rig, s);
+  const FrameReport& r = dec.decode(targets);
+  ASSERT_FALSE(r.fell_back);
+  const std::vector<std::uint8_t> fixed(ids.size(), 1);
+  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets), fixed);
+  std::cout << "[ humanoid 5K limb 90 deg ] mean-value G = " << r.energy << ", Laplacian G = " << g_lap << "\n";
+  EXPECT_LE(r.energy, 1e-3);
+  EXPECT_LT(r.energy, g_lap);
+}
+
+}  // namespace
+}  // namespace boneless::solver
