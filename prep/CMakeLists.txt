@@ -3,10 +3,9 @@
 # Depends on boneless::core and boneless::solver only.
 add_library(boneless_prep STATIC
   gltf_skinning.cpp
-  marker_suggest.cpp)
+  marker_suggest.cpp
+  accuracy.cpp)
 add_library(boneless::prep ALIAS boneless_prep)
 target_include_directories(boneless_prep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_prep PUBLIC boneless::core)
-if(TARGET boneless_solver)
-  target_link_libraries(boneless_prep PUBLIC boneless::solver)
-endif()
+target_link_libraries(boneless_prep PUBLIC boneless::solver PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,84 @@
+// The accuracy harness: a skinned, animated glTF character is the ground truth; K of its
+// vertices (chosen by the marker suggester on the rest pose) are the markers; the rest pose is
+// baked; every frame of the animation is decoded from the markers' true positions, and the
+// decoded vertices are compared with the true ones. The same frames go through the linear
+// Laplacian baseline with the same markers. Errors are percentages of the character's height
+// (extent of the rest pose along +Y, glTF's up).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/gltf_io.h"
+
+namespace boneless::prep {
+
+struct AccuracyOptions {
+  std::size_t markers = 40;
+  double fps = 30.0;        // frames sampled per second of animation, first to last key inclusive
+  int animation = 0;        // which glTF animation
+  double drop_fraction = 0; // fraction of the markers lost for the whole run (random, seeded)
+  std::uint64_t seed = 1;   // for the dropped subset
+  unsigned threads = 1;     // decoder and bake threads
+  bool laplacian = true;    // run the Laplacian baseline too
+  // Called after each frame with the fraction done (0..1), from the calling thread.
+  std::function<void(double)> progress;
+};
+
+struct MethodFrame {
+  double mean_pct = 0;  // mean vertex error, % of height
+  double max_pct = 0;   // max vertex error, % of height
+  double energy = 0;    // normalised full-resolution G of the result (dropped markers free)
+};
+
+struct FrameAccuracy {
+  double time = 0;
+  MethodFrame boneless, laplacian;
+  double truth_energy = 0;  // normalised G of the ground truth itself
+  bool fell_back = false;   // the decoder kept the last good pose
+};
+
+struct MethodSummary {
+  double mean_error_pct = 0;         // mean over all frames and vertices
+  double max_error_pct = 0;          // max over all frames and vertices
+  double worst_frame_mean_pct = 0;   // largest per-frame mean
+  double mean_energy = 0, max_energy = 0;
+  double ms_per_frame = 0;           // wall time per frame (decode or Laplacian solve)
+};
+
+struct AccuracyReport {
+  std::string file;
+  int animation = 0;
+  std::size_t vertices = 0, welded_vertices = 0, triangles = 0;
+  std::size_t markers = 0;
+  std::vector<std::uint32_t> marker_vertices;  // file vertex ids, suggester order
+  std::vector<std::uint32_t> dropped;          // indices into marker_vertices
+  double height = 0;
+  double fps = 0;
+  double bake_seconds = 0;
+  std::vector<FrameAccuracy> frames;
+  MethodSummary boneless, laplacian;
+  bool have_laplacian = false;
+  std::size_t frames_boneless_better = 0;  // frames whose boneless mean error < Laplacian's
+  std::size_t frames_fell_back = 0;
+};
+
+// Runs the harness on a read asset (see the file comment). `file` names it in errors and in
+// the report. Throws InputError when the asset has no skinned mesh, no such animation (an asset
+// without animations is rejected too: there is nothing to measure), fewer usable vertices than
+// markers, or drop_fraction outside [0, 1) or leaving fewer than 3 markers. Deterministic for
+// given options (apart from the timings).
+AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& options, const std::string& file = "");
+
+// JSON text of a report: top level file, frames, markers, height, ..., "boneless" and
+// "laplacian" objects with mean_error_pct, max_error_pct, worst_frame_mean_pct, mean_energy,
+// max_energy, ms_per_frame; with per_frame, a "per_frame" array of {time, boneless: {mean_pct,
+// max_pct, energy}, laplacian: {...}, truth_energy}.
+std::string accuracy_json(const AccuracyReport& report, bool per_frame);
+
+// A few human-readable lines (summary and the worst frames).
+std::string accuracy_text(const AccuracyReport& report);
+
+}  // namespace boneless::prep
