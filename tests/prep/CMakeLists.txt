@@ -1,3 +1,4 @@
 # Tests of boneless::prep. Generated-data tests run everywhere; `real` ones read ../shared/data.
 boneless_test(NAME prep_gltf_skinning_test SOURCES gltf_skinning_test.cpp LIBS boneless::prep)
 boneless_test(NAME prep_marker_suggest_test SOURCES marker_suggest_test.cpp LIBS boneless::prep)
+boneless_test(NAME prep_accuracy_test SOURCES accuracy_test.cpp LIBS boneless::prep nlohmann_json::nlohmann_json)

@@ -1,0 +1,158 @@
+// The accuracy harness on a skinned capsule built in code (two joints, the upper one bending),
+// and on the real sample characters (label `real`): frame counts, the dropped subset, exact
+// agreement where the animation does not move the mesh, error that grows with the motion, and
+// the JSON fields the issue asks for.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/gltf_io.h"
+#include "core/shapes.h"
+#include "prep/accuracy.h"
+#include "support/test_data.h"
+
+namespace boneless::prep {
+namespace {
+
+// Capsule of height 2 along +y; joint 0 at the origin, joint 1 at y = 1, weights blending over
+// y in [0.7, 1.3]. The animation rotates joint 1 about z by `angle` at t = 1 (LINEAR from 0).
+GltfAsset bending_capsule(double angle_deg) {
+  GltfAsset a;
+  a.mesh = make_capsule(0.25f, 2.0f, 16, 24, 4);
+  a.nodes.resize(3);
+  a.nodes[0].mesh = 0;
+  a.nodes[0].skin = 0;
+  a.nodes[1].children = {2};
+  a.nodes[2].parent = 1;
+  a.nodes[2].translation = Vec3d(0, 1, 0);
+  a.mesh_node = 0;
+  a.scene_roots = {0, 1};
+  GltfSkin skin;
+  skin.joints = {1, 2};
+  Mat4d ib = Mat4d::Identity();
+  ib(1, 3) = -1;
+  skin.inverse_bind_matrices = {Mat4d::Identity(), ib};
+  a.skins = {skin};
+  for (const Vec3f& p : a.mesh.positions) {
+    const float w1 = std::clamp((p.y() - 0.7f) / 0.6f, 0.0f, 1.0f);
+    a.joints.push_back({0, 1, 0, 0});
+    a.weights.push_back({1 - w1, w1, 0, 0});
+  }
+  const double h = 0.5 * angle_deg * M_PI / 180.0;
+  GltfSampler s;
+  s.input = {0, 1};
+  s.output = {0, 0, 0, 1, 0, 0, float(std::sin(h)), float(std::cos(h))};
+  s.components = 4;
+  GltfAnimation anim;
+  anim.samplers = {s};
+  anim.channels = {GltfChannel{0, 2, GltfPath::kRotation}};
+  a.animations = {anim};
+  return a;
+}
+
+TEST(Accuracy, StillAnimationIsReproducedExactly) {
+  const GltfAsset a = bending_capsule(0.0);
+  AccuracyOptions opt;
+  opt.markers = 12;
+  opt.fps = 10;
+  const AccuracyReport r = run_accuracy(a, opt, "capsule");
+  EXPECT_EQ(r.frames.size(), 11u);  // 0, 0.1, ..., 1.0
+  EXPECT_EQ(r.markers, 12u);
+  EXPECT_NEAR(r.height, 2.5, 1e-5);
+  EXPECT_LT(r.boneless.max_error_pct, 1e-4);
+  EXPECT_LT(r.laplacian.max_error_pct, 1e-4);
+  EXPECT_LT(r.boneless.max_energy, 1e-12);
+  EXPECT_EQ(r.frames_fell_back, 0u);
+}
+
+TEST(Accuracy, ErrorGrowsWithTheBendAndIsMeasuredAgainstTheTruth) {
+  AccuracyOptions opt;
+  opt.markers = 16;
+  opt.fps = 4;
+  const AccuracyReport small = run_accuracy(bending_capsule(20), opt, "capsule");
+  const AccuracyReport large = run_accuracy(bending_capsule(70), opt, "capsule");
+  // The first frame is the rest pose: exact. Later frames bend: the truth moves, markers follow.
+  EXPECT_LT(small.frames.front().boneless.max_pct, 1e-4);
+  EXPECT_GT(large.frames.back().laplacian.mean_pct, small.frames.back().laplacian.mean_pct);
+  EXPECT_GT(large.frames.back().laplacian.mean_pct, 0.01);
+  // Neither method can be worse than not moving at all by more than the motion itself: the
+  // tip moves about 1.2 units (48 % of height) at 70 degrees.
+  EXPECT_LT(large.boneless.max_error_pct, 48.0);
+  EXPECT_GT(large.frames.back().truth_energy, 0.0);  // the bend changes the local shape
+  for (const FrameAccuracy& f : large.frames) {
+    EXPECT_LE(f.boneless.mean_pct, f.boneless.max_pct);
+    EXPECT_GE(f.boneless.energy, 0.0);
+  }
+}
+
+TEST(Accuracy, DroppedMarkersAreASeededSubset) {
+  AccuracyOptions opt;
+  opt.markers = 20;
+  opt.fps = 2;
+  opt.drop_fraction = 0.3;
+  const AccuracyReport a = run_accuracy(bending_capsule(40), opt, "capsule");
+  const AccuracyReport b = run_accuracy(bending_capsule(40), opt, "capsule");
+  EXPECT_EQ(a.dropped.size(), 6u);
+  EXPECT_EQ(a.dropped, b.dropped);
+  EXPECT_EQ(a.marker_vertices, b.marker_vertices);
+  for (std::size_t i = 0; i < a.frames.size(); ++i) EXPECT_DOUBLE_EQ(a.frames[i].boneless.mean_pct, b.frames[i].boneless.mean_pct);
+  opt.seed = 7;
+  const AccuracyReport c = run_accuracy(bending_capsule(40), opt, "capsule");
+  EXPECT_NE(a.dropped, c.dropped);
+}
+
+TEST(Accuracy, RejectsBadOptions) {
+  const GltfAsset a = bending_capsule(10);
+  AccuracyOptions opt;
+  opt.markers = 12;
+  opt.drop_fraction = 1.0;
+  EXPECT_THROW(run_accuracy(a, opt), InputError);
+  opt.drop_fraction = 0.9;  // leaves 1 marker
+  EXPECT_THROW(run_accuracy(a, opt), InputError);
+  opt.drop_fraction = 0;
+  opt.animation = 2;
+  EXPECT_THROW(run_accuracy(a, opt), InputError);
+  opt.animation = 0;
+  opt.markers = 100000;
+  EXPECT_THROW(run_accuracy(a, opt), InputError);
+  GltfAsset still = a;
+  still.animations.clear();
+  opt.markers = 12;
+  EXPECT_THROW(run_accuracy(still, opt), InputError);
+}
+
+TEST(Accuracy, JsonHasTheReportedFields) {
+  AccuracyOptions opt;
+  opt.markers = 12;
+  opt.fps = 2;
+  const AccuracyReport r = run_accuracy(bending_capsule(30), opt, "capsule");
+  const nlohmann::json j = nlohmann::json::parse(accuracy_json(r, true));
+  for (const char* method : {"boneless", "laplacian"}) {
+    ASSERT_TRUE(j.contains(method)) << method;
+    EXPECT_DOUBLE_EQ(j[method]["mean_error_pct"].get<double>(), method == std::string("boneless")
+                                                                    ? r.boneless.mean_error_pct
+                                                                    : r.laplacian.mean_error_pct);
+    EXPECT_TRUE(j[method].contains("max_error_pct"));
+  }
+  EXPECT_EQ(j["per_frame"].size(), r.frames.size());
+  EXPECT_EQ(j["markers"].get<std::size_t>(), 12u);
+  EXPECT_FALSE(accuracy_text(r).empty());
+}
+
+TEST(AccuracyReal, RiggedSimpleRuns) {
+  BONELESS_REQUIRE_DATA("gltf/RiggedSimple.glb");
+  const GltfAsset a = read_gltf(test::data_file("gltf/RiggedSimple.glb"));
+  AccuracyOptions opt;
+  opt.markers = 20;
+  opt.fps = 10;
+  const AccuracyReport r = run_accuracy(a, opt, "RiggedSimple");
+  EXPECT_EQ(r.frames.size(), 21u);  // keys 1/24 .. 50/24 s
+  EXPECT_NEAR(r.height, 9.15, 0.01);
+  EXPECT_EQ(r.frames_fell_back, 0u);
+  EXPECT_GT(r.laplacian.mean_error_pct, 0.0);
+  EXPECT_TRUE(std::isfinite(r.boneless.max_error_pct));
+}
+
+}  // namespace
+}  // namespace boneless::prep
