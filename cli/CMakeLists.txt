@@ -1,16 +1,19 @@
 # The `boneless` executable. Subcommands register themselves (cli/command.h); they are
 # compiled into the executable itself so their static registrations are never dropped.
-set(cli_sources main.cpp)
-foreach(cmd inspect generate bake deform markers map accuracy play render export demo xparam complete shuffle fit_contours morph)
+set(cli_sources main.cpp progress.cpp)
+foreach(cmd inspect generate bake deform markers map accuracy xparam complete shuffle fit_contours morph)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
     list(APPEND cli_sources cmd_${cmd}.cpp)
   endif()
 endforeach()
-foreach(extra inspect_mocap.cpp progress.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${extra})
-    list(APPEND cli_sources ${extra})
-  endif()
-endforeach()
+if(TARGET boneless_mocap_io)
+  list(APPEND cli_sources inspect_mocap.cpp)
+endif()
+# Playback needs every runtime module: the glue (clip_source, playback) lives here because
+# solver, mocap_io and runtime may not see each other.
+if(TARGET boneless_runtime AND TARGET boneless_solver AND TARGET boneless_mocap_io)
+  list(APPEND cli_sources clip_source.cpp playback.cpp cmd_play.cpp cmd_render.cpp cmd_export.cpp cmd_demo.cpp)
+endif()
 add_executable(boneless ${cli_sources})
 target_include_directories(boneless PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless PRIVATE boneless::core CLI11::CLI11 nlohmann_json::nlohmann_json)

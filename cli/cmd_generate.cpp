@@ -3,11 +3,10 @@
 // humanoid's named landmarks.
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "cli/command.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/marker_map.h"
 #include "core/mesh_io.h"
 #include "core/shapes.h"
 
@@ -48,10 +47,9 @@ Registration reg{{"generate", "Write a procedural mesh: humanoid, icosphere or c
                                    mesh.vertex_count(), mesh.triangle_count());
                       if (!o->markers.empty()) {
                         if (o->shape != "humanoid") throw InputError("--markers", "", "only the humanoid has landmarks");
-                        nlohmann::json j;
-                        j["markers"] = nlohmann::json::array();
-                        for (auto& [name, v] : humanoid_landmarks(mesh)) j["markers"].push_back({{"name", name}, {"vertex", v}});
-                        write_file_atomically(o->markers, j.dump(2) + "\n");
+                        MarkerMap map;
+                        for (auto& [name, v] : humanoid_landmarks(mesh)) map.markers.push_back({name, v});
+                        write_marker_map(map, o->markers);
                       }
                       return kExitOk;
                     });

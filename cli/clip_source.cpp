@@ -1,0 +1,155 @@
+#include "cli/clip_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace boneless::cli {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string after_prefix(const std::string& label) {
+  auto colon = label.rfind(':');
+  return colon == std::string::npos ? label : label.substr(colon + 1);
+}
+
+// Index of the stream label that names `marker`, or -1.
+int find_label(const std::vector<std::string>& labels, const std::string& marker) {
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] == marker) return int(i);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (after_prefix(labels[i]) == marker) return int(i);
+  const std::string m = lower(marker);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (lower(after_prefix(labels[i])) == m) return int(i);
+  return -1;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void parse_frame_range(const std::string& text, ClipSourceOptions& options) {
+  if (text.empty()) return;
+  auto colon = text.find(':');
+  auto bad = [&] { return InputError("--frames", "", "expected A:B (0-based, B exclusive), got '" + text + "'"); };
+  if (colon == std::string::npos) throw bad();
+  auto parse = [&](std::string_view s, std::int64_t fallback) {
+    if (s.empty()) return fallback;
+    std::int64_t v = 0;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size() || v < 0) throw bad();
+    return v;
+  };
+  std::string_view all(text);
+  options.first_frame = parse(all.substr(0, colon), 0);
+  options.end_frame = parse(all.substr(colon + 1), -1);
+  if (options.end_frame >= 0 && options.end_frame <= options.first_frame) throw bad();
+}
+
+ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesystem::path& clip,
+                       ClipSourceOptions options)
+    : rig_(std::move(rig)), stream_(mocap::open_marker_stream(clip)), decoder_(rig_, options.decoder) {
+  const auto& labels = stream_->labels();
+  std::vector<mocap::MarkerBinding> bindings;
+  binding_of_marker_.assign(rig_->marker_count(), -1);
+  std::vector<std::string> missing;
+  for (std::size_t k = 0; k < rig_->marker_count(); ++k) {
+    int label = find_label(labels, rig_->marker_names[k]);
+    if (label < 0) {
+      missing.push_back(rig_->marker_names[k]);
+      continue;
+    }
+    binding_of_marker_[k] = int(bindings.size());
+    bindings.push_back({labels[label], rig_->mesh.positions[rig_->marker_file_vertices[k]]});
+  }
+  matched_ = bindings.size();
+  if (bindings.size() < 3)
+    throw InputError(clip.string(), "",
+                     "only " + std::to_string(bindings.size()) + " of the rig's " +
+                         std::to_string(rig_->marker_count()) +
+                         " markers are labels of this clip (at least 3 are needed to place the character)");
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    warnings_.push_back("markers not in the clip, solved as free vertices: " + list);
+  }
+  retargeter_ = std::make_unique<mocap::Retargeter>(*stream_, std::move(bindings), options.retarget);
+  for (const auto& w : retargeter_->warnings()) warnings_.push_back(w);
+
+  const std::int64_t n = stream_->frame_count();
+  first_ = std::min<std::int64_t>(options.first_frame, n);
+  end_ = options.end_frame < 0 ? n : std::min<std::int64_t>(options.end_frame, n);
+  if (end_ <= first_) throw InputError(clip.string(), "", "the frame range holds no frame (the clip has " + std::to_string(n) + ")");
+  rate_ = stream_->rate() > 0 ? stream_->rate() : 30.0;
+  if (stream_->rate() <= 0) warnings_.push_back("the clip states no frame rate; playing at 30 fps");
+  output_rate_ = options.output_fps > 0 ? options.output_fps : rate_;
+  count_ = std::max<std::size_t>(1, std::size_t(double(end_ - first_) * output_rate_ / rate_));
+
+  // Camera and ground: the box of the targets over a sample of the frames, padded by the
+  // character's own size (markers sit on the skin, the mesh reaches past them).
+  const int samples = int(std::min<std::int64_t>(48, end_ - first_));
+  for (int s = 0; s < samples; ++s) {
+    std::int64_t f = first_ + (end_ - first_ - 1) * s / std::max(1, samples - 1);
+    retargeter_->read(f, frame_);
+    for (std::size_t i = 0; i < frame_.targets.size(); ++i)
+      if (frame_.valid[i]) bounds_.extend(frame_.targets[i]);
+  }
+  BoundingBox rest = bounding_box(rig_->mesh.positions);
+  if (!bounds_.empty()) {
+    Vec3f pad = Vec3f::Constant(0.15f * rest.diagonal());
+    bounds_.min -= pad;
+    bounds_.max += pad;
+  }
+  records_.reserve(std::size_t(end_ - first_));
+}
+
+void ClipSource::retarget_frame(std::int64_t frame) {
+  retargeter_->read(frame, frame_);
+  targets_.resize(rig_->marker_count());
+  valid_.assign(rig_->marker_count(), 0);
+  for (std::size_t k = 0; k < rig_->marker_count(); ++k) {
+    int b = binding_of_marker_[k];
+    if (b < 0) continue;
+    targets_[k] = frame_.targets[b];
+    valid_[k] = frame_.valid[b];
+  }
+}
+
+std::int64_t ClipSource::clip_frame(std::size_t index) const {
+  std::int64_t f = first_ + std::int64_t(std::llround(double(index) * rate_ / output_rate_));
+  return std::min(f, end_ - 1);
+}
+
+void ClipSource::produce(std::size_t index, runtime::SourceFrame& out) {
+  auto t0 = std::chrono::steady_clock::now();
+  retarget_frame(clip_frame(index));
+  double stream_ms = ms_since(t0);
+  const solver::FrameReport& report = decoder_.decode(targets_, valid_);
+  auto positions = decoder_.positions();
+  out.positions.assign(positions.begin(), positions.end());
+  out.markers.clear();
+  for (std::size_t k = 0; k < targets_.size(); ++k)
+    if (valid_[k]) out.markers.push_back(targets_[k]);
+  out.timings_ms = {{"stream", stream_ms}, {"decode", report.ms_total}};
+  DecodeRecord r{report.energy_opt, report.iterations, report.markers_free, report.fell_back};
+  if (index < records_.size())
+    records_[index] = r;
+  else {
+    records_.resize(index);
+    records_.push_back(r);
+  }
+}
+
+}  // namespace boneless::cli

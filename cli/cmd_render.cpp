@@ -1,0 +1,64 @@
+// `boneless render RIG CLIP -o out.mp4 | out_%05d.png`: headless frames to video or images.
+#include <cstdio>
+#include <memory>
+
+#include "cli/command.h"
+#include "cli/playback.h"
+#include "cli/progress.h"
+#include "core/error.h"
+#include "runtime/image.h"
+#include "runtime/video_writer.h"
+
+namespace boneless::cli {
+namespace {
+
+struct RenderOptions {
+  PlaybackRequest request;
+  std::string output;
+  std::string size = "1280x720";
+};
+
+Registration reg{{"render", "Render a clip on a rig headless, to MP4 or a PNG sequence", [](CLI::App& sub) {
+                    auto o = std::make_shared<RenderOptions>();
+                    add_clip_options(sub, o->request);
+                    sub.add_option("-o,--output", o->output, "out.mp4 (.mkv .mov) or out_%05d.png")->required();
+                    sub.add_option("--size", o->size, "image size WxH (even)");
+                    sub.add_option("--fps", o->request.fps, "output frame rate (default: the clip's)");
+                    sub.add_flag("--wireframe", o->request.wireframe, "draw the wireframe");
+                    sub.add_option("--stats", o->request.stats_json, "write per-frame statistics (JSON)");
+                    return std::function<int()>([o] {
+                      PlaybackRequest& r = o->request;
+                      parse_size(o->size, r.width, r.height);
+                      if (r.fps < 0) throw InputError("--fps", "", "must be positive");
+                      r.target = runtime::RenderTarget::kOffscreen;
+                      r.real_time = false;
+                      std::unique_ptr<runtime::VideoWriter> video;
+                      const bool png = o->output.find('%') != std::string::npos;
+                      if (png) {
+                        if (!is_frame_pattern(o->output))
+                          throw InputError(o->output, "", "an image sequence needs one %d-style frame number, e.g. out_%05d.png");
+                      }
+                      ProgressBar bar("render");
+                      std::size_t written = 0;
+                      auto source = make_clip_source(r);
+                      const double fps = source->frame_rate();
+                      r.on_frame = [&](std::size_t frame, const runtime::RgbaImage& pixels) {
+                        if (png) {
+                          runtime::write_png(pixels, format_frame_path(o->output, written));
+                        } else {
+                          if (!video) video = std::make_unique<runtime::VideoWriter>(o->output, r.width, r.height, fps);
+                          video->write_frame(pixels);
+                        }
+                        ++written;
+                      };
+                      r.on_progress = [&](std::size_t done, std::size_t total) { bar.update(double(done) / double(total)); };
+                      run_playback(r, *source);
+                      if (video) video->close();
+                      bar.done();
+                      std::fprintf(stderr, "wrote %zu frames to %s\n", written, o->output.c_str());
+                      return kExitOk;
+                    });
+                  }}};
+
+}  // namespace
+}  // namespace boneless::cli

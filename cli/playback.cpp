@@ -1,0 +1,116 @@
+#include "cli/playback.h"
+
+#include <cctype>
+#include <charconv>
+#include <cstdio>
+#include <thread>
+
+#include "core/error.h"
+#include "mocap_io/retarget.h"
+#include "solver/rig_file.h"
+
+namespace boneless::cli {
+
+void add_clip_options(CLI::App& sub, PlaybackRequest& r) {
+  sub.add_option("rig", r.rig, "rig file from `boneless bake`")->required();
+  sub.add_option("clip", r.clip, "mocap clip (.c3d or .bvh)")->required();
+  sub.add_option("--frames", r.frames, "frames A:B of the clip (0-based, B exclusive)");
+  sub.add_option("--scale", r.bvh_scale, "clip units to model units (default: from C3D POINT:UNITS; BVH 1)");
+  sub.add_option("--up", r.up_axis, "the clip's up axis (x, y, z, -z, ...; default: detected)");
+  sub.add_option("--threads", r.threads, "decoder threads (default: all cores)");
+}
+
+bool is_frame_pattern(const std::string& s) {
+  int conversions = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '%') continue;
+    if (i + 1 < s.size() && s[i + 1] == '%') {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
+    if (j >= s.size() || s[j] != 'd') return false;
+    ++conversions;
+    i = j;
+  }
+  return conversions == 1;
+}
+
+std::string format_frame_path(const std::string& pattern, std::size_t frame) {
+  char buf[4096];
+  std::snprintf(buf, sizeof buf, pattern.c_str(), int(frame));
+  return buf;
+}
+
+void parse_size(const std::string& text, std::uint32_t& width, std::uint32_t& height) {
+  auto x = text.find('x');
+  auto bad = [&] { return InputError("--size", "", "expected WIDTHxHEIGHT with even sizes 16..8192, got '" + text + "'"); };
+  if (x == std::string::npos) throw bad();
+  std::uint32_t w = 0, h = 0;
+  auto r1 = std::from_chars(text.data(), text.data() + x, w);
+  auto r2 = std::from_chars(text.data() + x + 1, text.data() + text.size(), h);
+  if (r1.ec != std::errc() || r1.ptr != text.data() + x || r2.ec != std::errc() || r2.ptr != text.data() + text.size())
+    throw bad();
+  if (w < 16 || h < 16 || w > 8192 || h > 8192 || w % 2 || h % 2) throw bad();
+  width = w;
+  height = h;
+}
+
+std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
+  auto rig = std::make_shared<const solver::Rig>(solver::load_rig(request.rig));
+  ClipSourceOptions options;
+  parse_frame_range(request.frames, options);
+  if (request.bvh_scale) {
+    if (!(*request.bvh_scale > 0)) throw InputError("--scale", "", "must be positive");
+    options.retarget.unit_scale = *request.bvh_scale;
+  }
+  if (!request.up_axis.empty()) {
+    auto axis = mocap::parse_axis(request.up_axis);
+    if (!axis) throw InputError("--up", "", "expected x, y, z with an optional sign, got '" + request.up_axis + "'");
+    options.retarget.up_axis = *axis;
+  }
+  options.output_fps = request.fps;
+  options.decoder.threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
+  auto source = std::make_unique<ClipSource>(rig, request.clip, options);
+  for (const auto& w : source->warnings()) std::fprintf(stderr, "boneless: warning: %s\n", w.c_str());
+  return source;
+}
+
+PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) {
+  const solver::Rig& rig = source.rig();
+
+  runtime::RendererOptions ro;
+  ro.vsync = request.vsync;
+  ro.wireframe = request.wireframe;
+  ro.title = "boneless - " + request.clip.filename().string();
+  auto renderer = runtime::Renderer::create(request.target, request.width, request.height, ro);
+  runtime::RgbaImage texture;
+  const std::string& tex = rig.mesh.base_color_texture;
+  if (!tex.empty() && !tex.starts_with("embedded:") && rig.mesh.has_uvs()) {
+    std::filesystem::path p = request.rig.parent_path() / tex;
+    if (std::filesystem::exists(p)) texture = runtime::read_image(p);
+  }
+  renderer->set_mesh(rig.mesh.vertex_count(), rig.mesh.triangles,
+                     texture.empty() ? std::span<const Vec2f>() : std::span<const Vec2f>(rig.mesh.uvs), texture);
+
+  runtime::PlayerOptions po;
+  po.real_time = request.real_time;
+  po.loop = request.loop;
+  po.speed = request.speed;
+  po.on_frame = request.on_frame;
+  po.on_progress = request.on_progress;
+  runtime::Player player(*renderer, source, po);
+  PlaybackResult result;
+  result.summary = player.run();
+  result.frames = player.stats().size();
+  result.rate = source.frame_rate();
+  for (const DecodeRecord& r : source.records()) result.fell_back += r.fell_back ? 1 : 0;
+  std::fprintf(stderr, "%s", runtime::format_summary(result.summary).c_str());
+  if (result.fell_back)
+    std::fprintf(stderr, "boneless: warning: %zu frame(s) kept the last good pose (the solve failed)\n", result.fell_back);
+  if (!request.stats_json.empty()) runtime::write_stats_json(request.stats_json, player.stats(), result.summary);
+  return result;
+}
+
+}  // namespace boneless::cli
