@@ -78,9 +78,14 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   double trace = 0.0;
   for (std::uint32_t i = 0; i < n_; ++i) trace += k.coeff(i, i);
   const double eps = 1e-8 * (n_ > 0 && trace > 0.0 ? trace / double(n_) : 1.0);
+  // A freed marker's own residual row is not in K (its ring coupling would bias the all-fixed
+  // case); its self-curvature (1 on the diagonal) is, so a freed marker's step is well scaled.
+  std::vector<Eigen::Triplet<double>> diag;
+  for (std::uint32_t i = 0; i < n_; ++i)
+    diag.emplace_back(i, i, eps + (is_marker_[i] && terms.kinds[i] != EncodingKind::kNone ? 1.0 : 0.0));
   Eigen::SparseMatrix<double> id(n_, n_);
-  id.setIdentity();
-  k += eps * id;
+  id.setFromTriplets(diag.begin(), diag.end());
+  k += id;
   llt_.compute(k);
   BONELESS_ASSERT(llt_.info() == Eigen::Success, "fixed Hessian factorisation failed");
   const std::size_t nm = marker_local_.size();

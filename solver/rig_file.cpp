@@ -308,9 +308,6 @@ void read_hierarchy_section(Reader& r, Rig& rig) {
       for (std::uint32_t v : s.vertices) placed[v] = 1;
   };
   for (std::uint32_t l = nl; l-- > 0;) {
-    if (l + 1 == h.opt_level) {
-      // The snapshot holds exactly the vertices placed so far.
-    }
     if (l < h.opt_level) break;
     check_set(h.levels[l], true);
   }
@@ -379,6 +376,9 @@ Rig parse_rig(std::string_view bytes, const std::string& file) {
   std::memcpy(&total, bytes.data() + 16, 8);
   std::memcpy(&crc, bytes.data() + 24, 4);
   if (crc != crc32(bytes.substr(0, 24))) throw InputError(file, at_byte(24), "header checksum mismatch");
+  std::uint32_t reserved;
+  std::memcpy(&reserved, bytes.data() + 28, 4);
+  if (reserved != 0) throw InputError(file, at_byte(28), "reserved header field is not zero");
   if (version != kRigFileVersion)
     throw InputError(file, at_byte(8), "unsupported rig version " + std::to_string(version) + " (this build reads " +
                                            std::to_string(kRigFileVersion) + ")");

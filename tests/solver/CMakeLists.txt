@@ -1,2 +1,6 @@
 boneless_test(NAME solver_encoding_test SOURCES encoding_test.cpp LIBS boneless::solver)
 boneless_test(NAME solver_decoder_test SOURCES decoder_test.cpp LIBS boneless::solver)
+boneless_test(NAME solver_rig_file_test SOURCES rig_file_test.cpp LIBS boneless::solver)
+boneless_test(NAME solver_gauss_newton_test SOURCES gauss_newton_test.cpp LIBS boneless::solver)
+boneless_test(NAME solver_marker_map_test SOURCES marker_map_test.cpp LIBS boneless::core)
+boneless_test(NAME solver_real_mesh_test SOURCES real_mesh_test.cpp LIBS boneless::solver LABELS real)

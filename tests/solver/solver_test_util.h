@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Geometry>
-#include <map>
 #include <random>
 #include <vector>
 
@@ -71,29 +70,26 @@ inline Mesh open_cap(int subdivisions) {
   return out;
 }
 
-// Edge-adjacent triangle pairs that were smooth at rest (normals within 60 degrees) and face
-// against each other after deformation (normals more than 120 degrees apart): folds / flips.
+// Flipped triangles: deformed triangles whose normal points against the mean of their
+// corners' deformed vertex normals (inverted within their neighbourhood), or that collapsed to
+// zero area, among triangles that were not degenerate at rest.
 inline std::size_t count_folds(std::span<const Vec3f> rest, std::span<const Vec3f> deformed, std::span<const Tri> tris) {
   const auto n0 = face_normals(rest, tris);
   const auto n1 = face_normals(deformed, tris);
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> edge_face;
-  std::size_t folds = 0;
-  for (std::uint32_t f = 0; f < tris.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = tris[f][k], b = tris[f][(k + 1) % 3];
-      auto key = std::minmax(a, b);
-      auto [it, inserted] = edge_face.try_emplace({key.first, key.second}, f);
-      if (inserted) continue;
-      const std::uint32_t g = it->second;
-      if (n0[f].dot(n0[g]) > 0.5f && n1[f].dot(n1[g]) < -0.5f) ++folds;
-      if (n1[f].isZero() && !n0[f].isZero()) ++folds;  // collapsed to zero area
-    }
-  return folds;
+  const auto vn = vertex_normals(deformed, tris);
+  std::size_t flipped = 0;
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    if (n0[f].isZero()) continue;
+    const Vec3f mean = vn[tris[f][0]] + vn[tris[f][1]] + vn[tris[f][2]];
+    if (n1[f].isZero() || n1[f].dot(mean) < 0.0f) ++flipped;
+  }
+  return flipped;
 }
 
-// "One limb rotated 90 degrees": the markers within `reach` of the vertex farthest from the
-// centroid turn by 90 degrees about an axis through a pivot between that tip and the centroid;
-// every other marker stays at rest. Returns the targets (marker order).
+// "One limb rotated 90 degrees": the markers near the vertex farthest from the centroid (the
+// tip) and beyond a pivot plane between the tip and the centroid turn by 90 degrees about an axis
+// through the pivot, in the sense that takes the tip away from the centroid; every other marker
+// stays at rest. Returns the targets (marker order).
 inline std::vector<Vec3f> rotate_limb(const Mesh& mesh, std::span<const std::uint32_t> markers, double pivot_fraction) {
   Vec3d c = Vec3d::Zero();
   for (const Vec3f& p : mesh.positions) c += p.cast<double>();
@@ -106,14 +102,16 @@ inline std::vector<Vec3f> rotate_limb(const Mesh& mesh, std::span<const std::uin
   }
   const Vec3d t = mesh.positions[tip].cast<double>();
   const Vec3d pivot = t + pivot_fraction * (c - t);
-  const double reach = (pivot - t).norm();
-  Vec3d dir = (t - c).normalized();
-  Vec3d axis = dir.cross(std::abs(dir.y()) < 0.9 ? Vec3d::UnitY() : Vec3d::UnitX()).normalized();
-  const Mat3d r = Eigen::AngleAxisd(0.5 * 3.14159265358979, axis).toRotationMatrix();
+  const double reach = 1.2 * (t - pivot).norm();
+  const Vec3d dir = (t - c).normalized();
+  const Vec3d axis = dir.cross(std::abs(dir.y()) < 0.9 ? Vec3d::UnitY() : Vec3d::UnitX()).normalized();
+  Mat3d r = Eigen::AngleAxisd(0.5 * 3.14159265358979, axis).toRotationMatrix();
+  if ((r.transpose() * (t - pivot) + pivot - c).norm() > (r * (t - pivot) + pivot - c).norm()) r.transposeInPlace();
   std::vector<Vec3f> out;
   for (std::uint32_t m : markers) {
     const Vec3d p = mesh.positions[m].cast<double>();
-    out.push_back(((p - t).norm() < reach ? Vec3d(r * (p - pivot) + pivot) : p).cast<float>());
+    const bool moved = (p - pivot).dot(dir) > 0.0 && (p - t).norm() < reach;
+    out.push_back((moved ? Vec3d(r * (p - pivot) + pivot) : p).cast<float>());
   }
   return out;
 }

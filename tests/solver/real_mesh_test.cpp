@@ -1,0 +1,84 @@
+// Real meshes from ../shared/data (label `real`): rigid motions reproduce the moved mesh on a
+// closed (camel) and an open (camel head) scan, and a 90-degree limb rotation decodes with
+// G <= 1e-3 and (almost) no flipped triangles, with the linear Laplacian baseline's G reported
+// beside it. Known weakness: a few triangles still flip at the bend (counts printed; bounded
+// here at 0.1 % of the triangles).
+#include <gtest/gtest.h>
+
+#include "core/mesh_io.h"
+#include "solver/decoder.h"
+#include "solver/laplacian_baseline.h"
+#include "solver/solver_test_util.h"
+#include "support/test_data.h"
+
+namespace boneless::solver {
+namespace {
+
+std::shared_ptr<const Rig> bake_file(const std::string& rel, std::size_t markers, Mesh& mesh) {
+  mesh = read_mesh(test::data_file(rel));
+  BakeOptions o;
+  o.threads = 2;
+  return std::make_shared<const Rig>(bake_rig(mesh, test::bindings(test::farthest_points(mesh, markers)), o, rel));
+}
+
+void check_rigid(const std::string& rel) {
+  Mesh mesh;
+  const auto rig = bake_file(rel, 16, mesh);
+  Decoder dec(rig);
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::Isometry3d m = test::random_rigid(rng, rig->diagonal);
+    std::vector<Vec3f> targets;
+    for (std::uint32_t v : rig->marker_file_vertices) targets.push_back((m * mesh.positions[v].cast<double>()).cast<float>());
+    ASSERT_FALSE(dec.decode(targets).fell_back);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
+      worst = std::max(worst, (dec.positions()[i].cast<double>() - m * mesh.positions[i].cast<double>()).norm());
+    EXPECT_LT(worst / rig->diagonal, 1e-6) << rel << " trial " << trial;
+  }
+}
+
+void check_large_edit(const std::string& rel, double pivot) {
+  Mesh mesh;
+  const auto rig = bake_file(rel, 16, mesh);
+  const auto targets = test::rotate_limb(mesh, rig->marker_file_vertices, pivot);
+  DecoderSettings s;
+  s.full_energy = true;
+  Decoder dec(rig, s);
+  const FrameReport& r = dec.decode(targets);
+  ASSERT_FALSE(r.fell_back) << r.reason;
+  const std::vector<std::uint8_t> fixed(targets.size(), 1);
+  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets), fixed);
+  const std::size_t folds = test::count_folds(mesh.positions, dec.positions(), mesh.triangles);
+  std::cout << "[ " << rel << " " << mesh.vertex_count() << " V, 16 markers, limb 90 deg ] mean-value G = " << r.energy
+            << " (" << r.ms_total << " ms, " << r.iterations << " GN steps), Laplacian G = " << g_lap
+            << ", folds = " << folds << "\n";
+  EXPECT_LE(r.energy, 1e-3);
+  EXPECT_LE(folds, mesh.triangle_count() / 1000);
+  ::testing::Test::RecordProperty("mean_value_G", std::to_string(r.energy));
+  ::testing::Test::RecordProperty("laplacian_G", std::to_string(g_lap));
+  ::testing::Test::RecordProperty("flipped_triangles", std::to_string(folds));
+}
+
+TEST(RealMesh, RigidMotionClosedCamel) {
+  BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
+  check_rigid("meshes/cgal/camel.off");
+}
+
+TEST(RealMesh, RigidMotionOpenCamelHead) {
+  BONELESS_REQUIRE_DATA("meshes/libigl-tutorial-data/camelhead.off");
+  check_rigid("meshes/libigl-tutorial-data/camelhead.off");
+}
+
+TEST(RealMesh, LargeEditCamel) {
+  BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
+  check_large_edit("meshes/cgal/camel.off", 0.4);
+}
+
+TEST(RealMesh, LargeEditArmadillo) {
+  BONELESS_REQUIRE_DATA("meshes/cgal/armadillo.off");
+  check_large_edit("meshes/cgal/armadillo.off", 0.4);
+}
+
+}  // namespace
+}  // namespace boneless::solver
