@@ -72,7 +72,9 @@ nlohmann::json c3d_json(const std::filesystem::path& file, const std::string& fr
   std::vector<std::uint8_t> ever(I.points, 0);
   nlohmann::json data = nlohmann::json::array();
   C3dFrame f;
-  for (std::int64_t k = 0; k < I.frames; ++k) {
+  // Without points there is nothing to count: read only the requested range.
+  const std::int64_t scan_begin = I.points > 0 ? 0 : range.begin, scan_end = I.points > 0 ? I.frames : range.end;
+  for (std::int64_t k = scan_begin; k < scan_end; ++k) {
     r.read_frame(k, f);
     for (std::size_t m = 0; m < I.points; ++m) {
       if (f.valid[m]) {
