@@ -86,7 +86,7 @@ class OffscreenRenderer final : public RendererBase {
       colors_[i] = ctx().create_image(extent_, kColorFormat,
                                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
       readback_[i] = ctx().create_buffer(VkDeviceSize(extent_.width) * extent_.height * 4,
-                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, true);
     }
   }
   void destroy_targets() {

@@ -257,6 +257,7 @@ PlaybackSummary Player::run() {
     const FrameTimings ft = renderer_.draw(current.positions, current.markers, camera);
     st.normals_ms = ft.normals_ms;
     st.render_ms = ft.total_ms - ft.normals_ms;
+    if (!ft.presented) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // minimised
     have_frame = true;
     shown_frame = frame;
 

@@ -229,13 +229,19 @@ VkContext::~VkContext() {
   if (instance_) vkDestroyInstance(instance_, nullptr);
 }
 
+bool VkContext::has_memory_type(std::uint32_t bits, VkMemoryPropertyFlags wanted) const {
+  for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
+    if ((bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & wanted) == wanted) return true;
+  return false;
+}
+
 std::uint32_t VkContext::memory_type(std::uint32_t bits, VkMemoryPropertyFlags wanted) const {
   for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
     if ((bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & wanted) == wanted) return i;
   throw std::runtime_error("Vulkan: no memory type with the required properties");
 }
 
-Buffer VkContext::create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible) {
+Buffer VkContext::create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, bool readback) {
   Buffer b;
   b.size = size;
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -247,9 +253,11 @@ Buffer VkContext::create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, boo
   vkGetBufferMemoryRequirements(device_, b.buffer, &req);
   VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = memory_type(req.memoryTypeBits, host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                                                             VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                                                       : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  if (readback && has_memory_type(req.memoryTypeBits, host | VK_MEMORY_PROPERTY_HOST_CACHED_BIT))
+    alloc.memoryTypeIndex = memory_type(req.memoryTypeBits, host | VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+  else
+    alloc.memoryTypeIndex = memory_type(req.memoryTypeBits, host_visible ? host : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   vk_check(vkAllocateMemory(device_, &alloc, nullptr, &b.memory), "vkAllocateMemory");
   vk_check(vkBindBufferMemory(device_, b.buffer, b.memory, 0), "vkBindBufferMemory");
   if (host_visible) vk_check(vkMapMemory(device_, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");

@@ -62,8 +62,9 @@ class VkContext {
   std::uint64_t validation_errors() const { return errors_.load(); }
   std::uint64_t validation_warnings() const { return warnings_.load(); }
 
-  // Buffer in host-visible memory (mapped) when host_visible, else device-local.
-  Buffer create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible);
+  // Buffer in host-visible memory (mapped) when host_visible, else device-local. readback:
+  // prefer host-cached memory (the CPU reads it).
+  Buffer create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, bool readback = false);
   void destroy(Buffer& b);
   // 2D image with one mip level and a view (aspect from the format).
   Image create_image(VkExtent2D extent, VkFormat format, VkImageUsageFlags usage);
@@ -75,6 +76,7 @@ class VkContext {
 
  private:
   std::uint32_t memory_type(std::uint32_t bits, VkMemoryPropertyFlags wanted) const;
+  bool has_memory_type(std::uint32_t bits, VkMemoryPropertyFlags wanted) const;
   static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                    VkDebugUtilsMessageTypeFlagsEXT types,
                                                    const VkDebugUtilsMessengerCallbackDataEXT* data, void* self);

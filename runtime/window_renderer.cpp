@@ -144,7 +144,7 @@ class WindowRenderer final : public RendererBase {
     const VkDeviceSize bytes = VkDeviceSize(extent_.width) * extent_.height * 4;
     if (!capture_.buffer || capture_.size < bytes) {
       ctx().destroy(capture_);
-      capture_ = ctx().create_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+      capture_ = ctx().create_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, true);
     }
     transition(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,

@@ -17,3 +17,4 @@ if(BONELESS_XVFB_RUN)
   set_tests_properties(runtime_window_test PROPERTIES LABELS window TIMEOUT 120
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+boneless_test(NAME runtime_no_device_test SOURCES no_device_test.cpp LIBS boneless::runtime)
