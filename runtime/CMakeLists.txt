@@ -17,6 +17,7 @@ add_library(boneless_runtime STATIC
   renderer.cpp
   renderer_base.cpp
   synthetic_source.cpp
+  texture.cpp
   video_writer.cpp
   vk_context.cpp
   window_renderer.cpp)
@@ -24,6 +25,6 @@ add_library(boneless::runtime ALIAS boneless_runtime)
 target_include_directories(boneless_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_runtime
   PUBLIC boneless::core
-  PRIVATE boneless_shaders Vulkan::Vulkan glfw ${BONELESS_STB_LIBRARY} nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE boneless_shaders Vulkan::Vulkan glfw ${BONELESS_STB_LIBRARY} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json Threads::Threads)
 # Vulkan structs are initialised as {sType} / {sType, pNext}: the rest is zero on purpose.
 target_compile_options(boneless_runtime PRIVATE -Wno-missing-field-initializers)

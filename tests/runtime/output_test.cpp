@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "runtime/image.h"
 #include "runtime/point_cache.h"
+#include "runtime/texture.h"
 #include "runtime/video_writer.h"
 
 namespace boneless::runtime {
@@ -133,6 +134,26 @@ TEST(Png, RoundTripAndBadFiles) {
   RgbaImage empty;
   EXPECT_THROW(write_png(empty, dir / "b.png"), InputError);
   EXPECT_FALSE(fs::exists(dir / "b.png"));
+  fs::remove_all(dir);
+}
+
+TEST(Texture, LoadsTheMeshTextureRelativeToTheMeshFile) {
+  const fs::path dir = temp_dir("texture");
+  RgbaImage im;
+  im.width = 2;
+  im.height = 1;
+  im.pixels = {10, 20, 30, 255, 200, 100, 50, 255};
+  fs::create_directories(dir / "tex");
+  write_png(im, dir / "tex" / "albedo.png");
+  Mesh m;
+  m.positions = {Vec3f::Zero(), Vec3f::UnitX(), Vec3f::UnitY()};
+  m.triangles = {Tri{0, 1, 2}};
+  m.base_color_texture = "tex/albedo.png";
+  EXPECT_TRUE(load_base_color_texture(m, dir / "mesh.obj").empty()) << "no UVs: no texture";
+  m.uvs = {Vec2f::Zero(), Vec2f::UnitX(), Vec2f::UnitY()};
+  EXPECT_EQ(load_base_color_texture(m, dir / "mesh.obj").pixels, im.pixels);
+  m.base_color_texture = "tex/missing.png";
+  EXPECT_THROW(load_base_color_texture(m, dir / "mesh.obj"), InputError);
   fs::remove_all(dir);
 }
 
