@@ -7,6 +7,7 @@ find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)
 add_library(boneless_runtime STATIC
   camera.cpp
   contact_shadow.cpp
+  frame_output.cpp
   frame_stats.cpp
   image.cpp
   normals.cpp

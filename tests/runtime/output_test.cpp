@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "runtime/frame_output.h"
 #include "runtime/image.h"
 #include "runtime/point_cache.h"
 #include "runtime/texture.h"
@@ -154,6 +155,27 @@ TEST(Texture, LoadsTheMeshTextureRelativeToTheMeshFile) {
   EXPECT_EQ(load_base_color_texture(m, dir / "mesh.obj").pixels, im.pixels);
   m.base_color_texture = "tex/missing.png";
   EXPECT_THROW(load_base_color_texture(m, dir / "mesh.obj"), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(FrameOutput, PatternsAndPngSequence) {
+  EXPECT_EQ(expand_frame_pattern("out_%05d.png", 42), "out_00042.png");
+  EXPECT_EQ(expand_frame_pattern("f%d_100%%.png", 7), "f7_100%.png");
+  EXPECT_THROW(expand_frame_pattern("out.png", 1), InputError);
+  EXPECT_THROW(expand_frame_pattern("out_%d_%d.png", 1), InputError);
+  EXPECT_THROW(expand_frame_pattern("out_%s.png", 1), InputError);
+  const fs::path dir = temp_dir("seq");
+  EXPECT_THROW(open_frame_output(dir / "out.png", 4, 4, 30), InputError);
+  EXPECT_THROW(open_frame_output(dir / "out.gif", 4, 4, 30), InputError);
+  auto out = open_frame_output(dir / "out_%03d.png", 4, 4, 30);
+  RgbaImage im;
+  im.width = im.height = 4;
+  im.pixels.assign(64, 200);
+  out->write(3, im);
+  out->write(4, im);
+  out->close();
+  EXPECT_TRUE(fs::exists(dir / "out_003.png"));
+  EXPECT_EQ(read_image(dir / "out_004.png").pixels, im.pixels);
   fs::remove_all(dir);
 }
 
