@@ -220,6 +220,7 @@ void merge_mesh(const Reader& r, GltfAsset& asset) {
     any_skin |= p.attributes.count("JOINTS_0") > 0 && p.attributes.count("WEIGHTS_0") > 0;
   }
   std::vector<std::uint32_t> poly(3);
+  detail::PolygonSink sink(asset.stats);
   for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
     const tinygltf::Primitive& p = gm.primitives[pi];
     const std::string where = "mesh " + std::to_string(asset.mesh_index) + " primitive " + std::to_string(pi);
@@ -300,7 +301,7 @@ void merge_mesh(const Reader& r, GltfAsset& asset) {
     mesh.label_names.push_back(label);
     auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
       poly.assign({std::uint32_t(base + a), std::uint32_t(base + b), std::uint32_t(base + c)});
-      if (detail::add_polygon(mesh.positions, poly, mesh.triangles, asset.stats)) mesh.face_labels.push_back(label_index);
+      if (sink.add(mesh.positions, poly, mesh.triangles)) mesh.face_labels.push_back(label_index);
     };
     if (mode == TINYGLTF_MODE_TRIANGLES) {
       if (idx.size() % 3) r.fail(where, std::to_string(idx.size()) + " indices is not a multiple of 3");
@@ -314,6 +315,7 @@ void merge_mesh(const Reader& r, GltfAsset& asset) {
     }
     if (mesh.base_color_texture.empty()) mesh.base_color_texture = texture_reference(m, p.material);
   }
+  sink.finish();
   asset.stats.file_vertices = mesh.positions.size();
   asset.stats.file_vertex_of.resize(mesh.positions.size());
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) asset.stats.file_vertex_of[i] = std::uint32_t(i);

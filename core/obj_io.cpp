@@ -1,6 +1,7 @@
 // Wavefront OBJ reader and writer (see obj_io.h for the conventions).
 #include "core/obj_io.h"
 
+#include <array>
 #include <charconv>
 #include <unordered_map>
 
@@ -102,6 +103,9 @@ Mesh parse_obj(std::string_view text, const std::string& name, const std::filesy
 
   // A rough upper bound keeps a pathological file from reserving more than it could hold.
   positions.reserve(text.size() / 32);
+  corners.reserve(text.size() / 12);
+  face_start.reserve(text.size() / 32);
+  face_group.reserve(text.size() / 32);
   TextCursor c(text, name);
   while (!c.at_end()) {
     if (c.line_done()) {
@@ -202,14 +206,15 @@ Mesh parse_obj(std::string_view text, const std::string& name, const std::filesy
   if (total > 0xfffffff0u) throw InputError(name, "", "more than 2^32 vertices after splitting seams");
 
   Mesh mesh;
-  mesh.positions.resize(total);
+  // Positions of Mesh vertex i < nv are the file's; seam copies follow.
+  for (std::uint32_t v : extra_v) positions.push_back(positions[v]);
+  mesh.positions = std::move(positions);
   stats.file_vertices = nv;
   stats.file_vertex_of.resize(total);
   if (has_vt) mesh.uvs.assign(total, Vec2f::Zero());
   if (has_vn) mesh.normals.assign(total, Vec3f::Zero());
   std::size_t missing_vt = 0, missing_vn = 0;
   auto fill = [&](std::size_t out, const Corner& k) {
-    mesh.positions[out] = positions[std::size_t(k.v)];
     stats.file_vertex_of[out] = std::uint32_t(k.v);
     if (has_vt) {
       if (k.vt >= 0) mesh.uvs[out] = Vec2f(texcoords[std::size_t(k.vt)].x(), 1.0f - texcoords[std::size_t(k.vt)].y());
@@ -234,11 +239,13 @@ Mesh parse_obj(std::string_view text, const std::string& name, const std::filesy
   stats.file_faces = nf;
   mesh.triangles.reserve(corners.size() > 2 * nf ? corners.size() - 2 * nf : nf);
   std::vector<std::uint32_t> keys, verts;
+  std::array<std::size_t, 16> size_counts{};
   std::vector<std::uint32_t> labels;
   labels.reserve(mesh.triangles.capacity());
   for (std::size_t f = 0; f < nf; ++f) {
     const std::size_t b = face_start[f], e = face_start[f + 1];
-    ++stats.face_sizes[e - b];
+    if (e - b < size_counts.size()) ++size_counts[e - b];
+    else ++stats.face_sizes[e - b];
     keys.clear();
     verts.clear();
     for (std::size_t i = b; i < e; ++i) {
@@ -254,6 +261,8 @@ Mesh parse_obj(std::string_view text, const std::string& name, const std::filesy
     labels.resize(mesh.triangles.size(), face_group[f]);
     (void)before;
   }
+  for (std::size_t k = 0; k < size_counts.size(); ++k)
+    if (size_counts[k]) stats.face_sizes[k] += size_counts[k];
   if (stats.degenerate_faces)
     stats.warnings.push_back(std::to_string(stats.degenerate_faces) + " faces with a repeated vertex dropped");
   if (any_group) {
@@ -268,10 +277,10 @@ Mesh parse_obj(std::string_view text, const std::string& name, const std::filesy
 }
 
 Mesh read_obj(const std::filesystem::path& path, MeshFileStats* stats) {
-  const std::string text = detail::read_whole_file(path);
+  const detail::FileBytes text(path);
   std::filesystem::path folder = path.parent_path();
   if (folder.empty()) folder = ".";
-  return parse_obj(text, path.string(), folder, stats);
+  return parse_obj(text.view(), path.string(), folder, stats);
 }
 
 void write_obj(const Mesh& mesh, const std::filesystem::path& path) {

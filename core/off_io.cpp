@@ -46,6 +46,7 @@ std::string count_text(std::size_t done, std::size_t declared, const char* what)
 void read_binary_faces(ByteCursor& b, std::size_t nv, std::size_t nf, bool colour_word, Mesh& mesh,
                        MeshFileStats& stats) {
   std::vector<std::uint32_t> poly;
+  detail::PolygonSink sink(stats);
   for (std::size_t f = 0; f < nf; ++f) {
     const std::size_t at = b.offset();
     if (b.remaining() < 4) b.fail("file ends after " + count_text(f, nf, "faces"));
@@ -68,7 +69,7 @@ void read_binary_faces(ByteCursor& b, std::size_t nv, std::size_t nf, bool colou
       if (nc < 0 || nc > 4) b.fail("face " + std::to_string(f) + " has a colour of " + std::to_string(nc) + " components");
       b.skip(std::size_t(nc) * 4, "a face colour");
     }
-    detail::add_polygon(mesh.positions, poly, mesh.triangles, stats);
+    sink.add(mesh.positions, poly, mesh.triangles);
   }
 }
 
@@ -218,6 +219,7 @@ Mesh parse_off(std::string_view bytes, const std::string& name, MeshFileStats* s
   }
   mesh.triangles.reserve(std::size_t(nf));
   std::vector<std::uint32_t> poly;
+  detail::PolygonSink sink(stats);
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!c.skip_to_token()) c.fail("file ends after " + count_text(std::size_t(f), std::size_t(nf), "faces"));
     std::int64_t n;
@@ -234,9 +236,10 @@ Mesh parse_off(std::string_view bytes, const std::string& name, MeshFileStats* s
                std::to_string(nv) + " vertices");
       poly[std::size_t(k)] = std::uint32_t(idx);
     }
-    detail::add_polygon(mesh.positions, poly, mesh.triangles, stats);
+    sink.add(mesh.positions, poly, mesh.triangles);
     c.next_line();  // face colour, if any, is ignored
   }
+  sink.finish();
   if (c.skip_to_token()) stats.warnings.push_back("text after the last face (" + at_line(c.line()) + ") ignored");
   if (stats.degenerate_faces)
     stats.warnings.push_back(std::to_string(stats.degenerate_faces) + " faces with a repeated vertex dropped");
@@ -249,8 +252,8 @@ Mesh parse_off(std::string_view bytes, const std::string& name, MeshFileStats* s
 }
 
 Mesh read_off(const std::filesystem::path& path, MeshFileStats* stats) {
-  const std::string bytes = detail::read_whole_file(path);
-  return parse_off(bytes, path.string(), stats);
+  const detail::FileBytes bytes(path);
+  return parse_off(bytes.view(), path.string(), stats);
 }
 
 }  // namespace boneless

@@ -97,10 +97,13 @@ struct AsciiSource {
 struct BinarySource {
   ByteCursor b;
   bool at_end() const { return b.remaining() == 0; }
+  [[noreturn]] [[gnu::noinline]] void fail_truncated(const Element& e, std::uint64_t i, const Property& p) const {
+    b.fail("file ends inside " + item_text(e, i, p) + " (after " + count_text(i, e) + ")");
+  }
   template <class T>
   T get(const Element& e, std::uint64_t i, const Property& p) {
-    if (b.remaining() < sizeof(T))
-      b.fail("file ends inside " + item_text(e, i, p) + " (after " + count_text(i, e) + ")");
+    if (b.remaining() < sizeof(T)) [[unlikely]]
+      fail_truncated(e, i, p);
     return b.read_unchecked<T>();
   }
   double scalar(Type t, const Element& e, std::uint64_t i, const Property& p) {
@@ -238,6 +241,10 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
   std::vector<std::uint32_t> corners, face_start{0};
   std::vector<double> values;
   std::vector<std::uint32_t> poly;
+  detail::PolygonSink sink(stats);
+  // Faces after the vertices (the usual order) are triangulated as they are read; faces
+  // before them are buffered until the positions are known.
+  bool vertices_read = false;
   for (const Element& e : h.elements) {
     const bool is_vertex = &e == vertex_el;
     const bool is_face = e.name == "face";
@@ -247,6 +254,14 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
         if (e.props[i].list && (e.props[i].name == "vertex_indices" || e.props[i].name == "vertex_index"))
           list_prop = int(i);
       if (list_prop < 0) throw InputError(name, at_line(e.line), "PLY face element has no vertex_indices list");
+    }
+    if (is_face) {
+      if (vertices_read) {
+        mesh.triangles.reserve(std::size_t(e.count));
+      } else {
+        corners.reserve(std::size_t(e.count) * 3);
+        face_start.reserve(std::size_t(e.count) + 1);
+      }
     }
     if (is_vertex) {
       mesh.positions.resize(std::size_t(e.count));
@@ -267,6 +282,7 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
         const bool take = int(k) == list_prop;
         if (take) {
           if (n < 3) src.fail("face " + std::to_string(i) + " has " + std::to_string(n) + " corners; at least 3 are needed");
+          poly.clear();
         }
         for (std::int64_t j = 0; j < n; ++j) {
           if (take) {
@@ -274,12 +290,19 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
             if (idx < 0 || std::uint64_t(idx) >= nv)
               src.fail("face " + std::to_string(i) + " uses vertex " + std::to_string(idx) + " but the file declares " +
                        std::to_string(nv) + " vertices");
-            corners.push_back(std::uint32_t(idx));
+            poly.push_back(std::uint32_t(idx));
           } else {
             src.scalar(p.type, e, i, p);
           }
         }
-        if (take) face_start.push_back(std::uint32_t(corners.size()));
+        if (take) {
+          if (vertices_read) {
+            sink.add(mesh.positions, poly, mesh.triangles);
+          } else {
+            corners.insert(corners.end(), poly.begin(), poly.end());
+            face_start.push_back(std::uint32_t(corners.size()));
+          }
+        }
       }
       if (is_vertex) {
         const std::size_t v = std::size_t(i);
@@ -290,13 +313,14 @@ Mesh read_body(Src& src, const Header& h, const std::string& name, MeshFileStats
         if (uvs) mesh.uvs[v] = Vec2f(float(values[std::size_t(iu)]), 1.0f - float(values[std::size_t(iv)]));
       }
     }
+    if (is_vertex) vertices_read = true;
   }
   const std::size_t nf = face_start.size() - 1;
-  mesh.triangles.reserve(corners.size() > 2 * nf ? corners.size() - 2 * nf : 0);
   for (std::size_t f = 0; f < nf; ++f) {
     poly.assign(corners.begin() + face_start[f], corners.begin() + face_start[f + 1]);
-    detail::add_polygon(mesh.positions, poly, mesh.triangles, stats);
+    sink.add(mesh.positions, poly, mesh.triangles);
   }
+  sink.finish();
   return mesh;
 }
 
@@ -345,8 +369,8 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, MeshFileStats* s
 }
 
 Mesh read_ply(const std::filesystem::path& path, MeshFileStats* stats) {
-  const std::string bytes = detail::read_whole_file(path);
-  return parse_ply(bytes, path.string(), stats);
+  const detail::FileBytes bytes(path);
+  return parse_ply(bytes.view(), path.string(), stats);
 }
 
 void write_ply(const Mesh& mesh, const std::filesystem::path& path) {

@@ -8,6 +8,11 @@
 #include <cstring>
 #include <memory>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "core/error.h"
 
 namespace boneless::detail {
@@ -19,7 +24,15 @@ std::string read_whole_file(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a file");
   std::string data;
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<std::size_t>(size));
+  if (!ec) {
+    // Read straight into the string (one copy); a file that changed size meanwhile is read
+    // to its real end below.
+    data.resize(static_cast<std::size_t>(size));
+    const std::size_t got = data.empty() ? 0 : std::fread(data.data(), 1, data.size(), f.get());
+    if (std::ferror(f.get())) throw InputError(path.string(), at_byte(got), "read error");
+    data.resize(got);
+    if (got < static_cast<std::size_t>(size)) return data;
+  }
   char buffer[1 << 16];
   for (;;) {
     std::size_t n = std::fread(buffer, 1, sizeof buffer, f.get());
@@ -30,6 +43,27 @@ std::string read_whole_file(const std::filesystem::path& path) {
     }
   }
   return data;
+}
+
+FileBytes::FileBytes(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      void* p = ::mmap(nullptr, std::size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) {
+        ::madvise(p, std::size_t(st.st_size), MADV_SEQUENTIAL | MADV_WILLNEED);
+        map_ = p;
+        size_ = std::size_t(st.st_size);
+      }
+    }
+    ::close(fd);
+  }
+  if (!map_) copy_ = read_whole_file(path);
+}
+
+FileBytes::~FileBytes() {
+  if (map_) ::munmap(map_, size_);
 }
 
 namespace {

@@ -13,6 +13,22 @@ namespace boneless::detail {
 // The file's bytes. Throws InputError(file, "", reason) when it cannot be opened or read.
 std::string read_whole_file(const std::filesystem::path& path);
 
+// A file's bytes, memory-mapped read-only (no copy), or read into memory where mapping is
+// not possible (pipes, empty files). Throws like read_whole_file. Not copyable.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::filesystem::path& path);
+  ~FileBytes();
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  std::string_view view() const { return map_ ? std::string_view(static_cast<const char*>(map_), size_) : copy_; }
+
+ private:
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string copy_;
+};
+
 // Cursor over text. Blanks are space, tab, '\r', '\v', '\f' ('\n' ends a line). In token
 // mode (`skip_newlines` true, used by OFF and ASCII PLY) newlines count as blanks and '#'
 // starts a comment to the end of the line; in line mode (OBJ) the caller walks lines.

@@ -112,17 +112,30 @@ void triangulate_polygon(std::span<const Vec3f> positions, std::span<const std::
   out.push_back({corners[ring[0]], corners[ring[1]], corners[ring[2]]});
 }
 
-std::size_t add_polygon(std::span<const Vec3f> positions, std::vector<std::uint32_t>& polygon, std::vector<Tri>& out,
-                        MeshFileStats& stats) {
-  ++stats.file_faces;
-  ++stats.face_sizes[polygon.size()];
+std::size_t PolygonSink::add(std::span<const Vec3f> positions, std::vector<std::uint32_t>& polygon,
+                             std::vector<Tri>& out) {
+  ++stats_.file_faces;
+  if (polygon.size() < 16) ++small_[polygon.size()];
+  else ++stats_.face_sizes[polygon.size()];
+  if (polygon.size() == 3 && polygon[0] != polygon[1] && polygon[1] != polygon[2] && polygon[0] != polygon[2]) {
+    out.push_back({polygon[0], polygon[1], polygon[2]});
+    return 1;
+  }
   if (!clean_polygon(polygon, polygon)) {
-    ++stats.degenerate_faces;
+    ++stats_.degenerate_faces;
     return 0;
   }
   const std::size_t before = out.size();
   triangulate_polygon(positions, polygon, out);
   return out.size() - before;
+}
+
+void PolygonSink::finish() {
+  for (std::size_t k = 0; k < 16; ++k)
+    if (small_[k]) {
+      stats_.face_sizes[k] += small_[k];
+      small_[k] = 0;
+    }
 }
 
 }  // namespace boneless::detail

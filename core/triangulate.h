@@ -25,11 +25,24 @@ void triangulate_polygon(std::span<const Vec3f> positions, std::span<const std::
 // appears twice.
 bool clean_polygon(std::vector<std::uint32_t>& keys, std::vector<std::uint32_t>& corners);
 
-// For readers whose Mesh vertices are the file's (OFF, PLY, glTF): cleans `polygon`
+// For readers whose Mesh vertices are the file's (OFF, PLY, glTF): add() cleans `polygon`
 // (file vertex indices, all < positions.size()), counts it in stats.file_faces and
-// face_sizes, and appends its triangles to `out`, or counts it in stats.degenerate_faces.
-// Returns the number of triangles appended.
-std::size_t add_polygon(std::span<const Vec3f> positions, std::vector<std::uint32_t>& polygon, std::vector<Tri>& out,
-                        MeshFileStats& stats);
+// face_sizes, and appends its triangles to `out`, or counts it in stats.degenerate_faces;
+// it returns the number of triangles appended. The face-size histogram reaches `stats`
+// when finish() is called (or the sink is destroyed).
+class PolygonSink {
+ public:
+  explicit PolygonSink(MeshFileStats& stats) : stats_(stats) {}
+  ~PolygonSink() { finish(); }
+  PolygonSink(const PolygonSink&) = delete;
+  PolygonSink& operator=(const PolygonSink&) = delete;
+
+  std::size_t add(std::span<const Vec3f> positions, std::vector<std::uint32_t>& polygon, std::vector<Tri>& out);
+  void finish();
+
+ private:
+  MeshFileStats& stats_;
+  std::size_t small_[16] = {};
+};
 
 }  // namespace boneless::detail
