@@ -159,7 +159,7 @@ PlaybackSummary Player::run() {
 
   Camera camera;
   Producer producer(source_);
-  SourceFrame current;
+  SourceFrame current, discard;
   double produce_ms = 0;
   producer.request(first);
   bool outstanding = true;
@@ -175,7 +175,6 @@ PlaybackSummary Player::run() {
   Clock::time_point play_start = Clock::now(), last_shown = play_start, run_start = play_start;
   std::size_t base_frame = first;
   bool have_frame = false;
-  std::size_t shown_frame = first;
   std::size_t pending_drop = 0;
   auto due = [&](std::size_t f) {
     const double s = static_cast<double>(f - std::min(f, base_frame)) / (rate * options_.speed);
@@ -190,7 +189,7 @@ PlaybackSummary Player::run() {
     if (restart_) {
       restart_ = false;
       if (outstanding) {
-        producer.take(current, produce_ms);  // discard the frame in flight
+        producer.take(discard, produce_ms);  // the frame in flight is not shown
         outstanding = false;
       }
       producer.request(first);
@@ -253,13 +252,16 @@ PlaybackSummary Player::run() {
     }
 
     if (options_.real_time) std::this_thread::sleep_until(due(frame));
-    if (options_.overlay) renderer_.set_overlay_text(overlay_text(stats_.empty() ? st : stats_.back()));
+    if (options_.overlay) {
+      FrameStats shown = stats_.empty() ? st : stats_.back();  // timings known so far
+      shown.frame = frame;
+      renderer_.set_overlay_text(overlay_text(shown));
+    }
     const FrameTimings ft = renderer_.draw(current.positions, current.markers, camera);
     st.normals_ms = ft.normals_ms;
     st.render_ms = ft.total_ms - ft.normals_ms;
     if (!ft.presented) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // minimised
     have_frame = true;
-    shown_frame = frame;
 
     if (options_.on_frame) {
       const auto t_out = Clock::now();
@@ -279,7 +281,6 @@ PlaybackSummary Player::run() {
     if (options_.on_progress) options_.on_progress(std::min(shown_, range_), range_);
     if (step_) step_ = false;
   }
-  (void)shown_frame;
   renderer_.finish();
   const double wall_s = std::chrono::duration<double>(last_shown - run_start).count();
   return summarize(stats_, wall_s, options_.warmup_frames);

@@ -38,7 +38,8 @@ class Player {
   // The renderer's mesh must already be set (vertex count = the source's positions).
   Player(Renderer& renderer, FrameSource& source, PlayerOptions options = {});
 
-  // Plays until the range ends (without loop), the window closes, Esc/Q, or max_frames.
+  // Plays until the range ends (without loop), the window closes, Esc/Q, or max_frames. Call
+  // once per Player (statistics accumulate).
   // Rethrows exceptions from the source (worker thread), the renderer and the callbacks.
   PlaybackSummary run();
   const std::vector<FrameStats>& stats() const { return stats_; }
