@@ -561,6 +561,9 @@ GltfAsset parse_gltf(std::string_view bytes, const std::string& file, const std:
   if (!ok)
     throw InputError(file, where_json, "glTF could not be loaded: " + one_line(err.empty() ? warn : err));
 
+  for (const std::string& ext : model.extensionsRequired)
+    if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform" && ext != "KHR_mesh_quantization")
+      throw InputError(file, where_json, "glTF requires extension '" + ext + "', which is not supported");
   GltfAsset asset;
   if (!warn.empty()) asset.warnings.push_back(one_line(warn));
   if (!err.empty()) asset.warnings.push_back(one_line(err));

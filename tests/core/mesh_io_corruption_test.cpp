@@ -198,7 +198,9 @@ TEST_F(Corruption, EveryTruncationFailsCleanly) {
           break;
       }
     }
-    if (s.kind == Kind::kObj) EXPECT_GT(loaded, 0u);  // line-boundary cuts are valid OBJ files
+    if (s.kind == Kind::kObj) {
+      EXPECT_GT(loaded, 0u);  // line-boundary cuts are valid OBJ files
+    }
   }
 }
 

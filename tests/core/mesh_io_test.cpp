@@ -351,6 +351,24 @@ TEST_F(MeshIoTest, GltfTextureReferenceSurvivesWriting) {
   EXPECT_TRUE(a.joints.empty());
 }
 
+TEST_F(MeshIoTest, GltfMissingExternalBufferAndRequiredExtensions) {
+  const std::string head = R"({"asset":{"version":"2.0"},"buffers":[{"uri":"missing.bin","byteLength":36}],)"
+                           R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+                           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],)"
+                           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}])";
+  expect_error(write("ext.gltf", head + "}"), "JSON", "missing.bin");
+  write("present.bin", std::string(36, '\0'));
+  std::string ok = head + "}";
+  ok.replace(ok.find("missing.bin"), 11, "present.bin");
+  const GltfAsset a = read_gltf(write("ok.gltf", ok));
+  EXPECT_EQ(a.mesh.vertex_count(), 3u);
+  EXPECT_EQ(a.mesh.triangle_count(), 1u);  // non-indexed: vertices 0 1 2
+  EXPECT_EQ(a.mesh.positions[2], Vec3f::Zero());
+  std::string draco = ok;
+  draco.insert(draco.size() - 1, R"(,"extensionsRequired":["KHR_draco_mesh_compression"],"extensionsUsed":["KHR_draco_mesh_compression"])");
+  expect_error(write("draco.gltf", draco), "JSON", "KHR_draco_mesh_compression");
+}
+
 TEST_F(MeshIoTest, UnsupportedExtensionsAndMissingFiles) {
   EXPECT_THROW(read_mesh(dir_ / "x.stl"), InputError);
   EXPECT_THROW(write_mesh(test_mesh(), dir_ / "x.off"), InputError);
