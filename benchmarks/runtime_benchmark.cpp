@@ -1,7 +1,8 @@
 // Renderer and player costs at 1280x720 on whatever Vulkan device exists (lavapipe in CI).
-//   BM_RenderFrame/<triangles>/<normals: 0 CPU, 1 compute shader>: one draw() per iteration
-//     (positions rewritten, normals recomputed, Blinn-Phong + ground + contact shadow,
-//     offscreen read-back copy), 2 frames in flight; time per frame = throughput.
+//   BM_RenderFrame/<triangles>/<normals: 0 CPU, 1 compute shader>/<read-back copy>: one draw()
+//     per iteration (positions rewritten, normals recomputed, Blinn-Phong + ground + contact
+//     shadow), 2 frames in flight; time per frame = throughput. Read-back 1 adds the copy of
+//     every frame to host memory (what video output pays).
 //   BM_CpuNormals/<vertices>/<threads>: the thread-pool normals alone.
 //   BM_PlayerSynthetic/<vertices>: the player loop end to end on a humanoid deformed by the
 //     synthetic source (stand-in for stream + decode), as fast as possible, window-less.
@@ -32,6 +33,7 @@ void BM_RenderFrame(benchmark::State& state) {
   const Mesh mesh = mesh_with_triangles(state.range(0));
   RendererOptions o;
   o.normals = state.range(1) ? NormalsMode::kCompute : NormalsMode::kCpu;
+  o.readback = state.range(2) != 0;
   std::unique_ptr<Renderer> r;
   try {
     r = Renderer::create(RenderTarget::kOffscreen, 1280, 720, o);
@@ -55,11 +57,12 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["normals_ms"] = normals_ms / std::max(frame, 1);
 }
 BENCHMARK(BM_RenderFrame)
-    ->ArgsProduct({{10000, 100000}, {0, 1}})
+    ->ArgsProduct({{10000, 100000}, {0, 1}, {0}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();
-BENCHMARK(BM_RenderFrame)->ArgsProduct({{1000000}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(12)->UseRealTime();
+BENCHMARK(BM_RenderFrame)->ArgsProduct({{10000}, {0}, {1}})->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_RenderFrame)->ArgsProduct({{1000000}, {0, 1}, {0}})->Unit(benchmark::kMillisecond)->Iterations(12)->UseRealTime();
 
 void BM_CpuNormals(benchmark::State& state) {
   const Mesh mesh = make_humanoid(static_cast<std::size_t>(state.range(0)));

@@ -1,5 +1,6 @@
 // The offscreen target: one colour image and one host-visible readback buffer per frame in
-// flight; every frame is copied to its readback buffer in the frame's own command buffer.
+// flight; a frame is copied to its readback buffer in its own command buffer (every frame with
+// options.readback, else only after capture_next_frame()).
 #include <cstring>
 
 #include "runtime/renderer_base.h"
@@ -30,7 +31,7 @@ class OffscreenRenderer final : public RendererBase {
 
   RgbaImage read_pixels() override {
     RgbaImage image;
-    if (last_slot_ < 0) return image;
+    if (last_slot_ < 0 || !copied_[last_slot_]) return image;
     vk_check(vkWaitForFences(device(), 1, &fences_[last_slot_], VK_TRUE, UINT64_MAX), "vkWaitForFences");
     image.width = extent_.width;
     image.height = extent_.height;
@@ -38,6 +39,8 @@ class OffscreenRenderer final : public RendererBase {
     std::memcpy(image.pixels.data(), readback_[last_slot_].mapped, image.pixels.size());
     return image;
   }
+
+  void capture_next_frame() override { capture_requested_ = true; }
 
   void resize(std::uint32_t width, std::uint32_t height) override {
     if (width == 0 || height == 0) throw std::invalid_argument("Renderer::resize: zero size");
@@ -59,6 +62,9 @@ class OffscreenRenderer final : public RendererBase {
   }
 
   void end_target(VkCommandBuffer cmd, int slot, const TargetImage& image) override {
+    copied_[slot] = options_.readback || capture_requested_;
+    capture_requested_ = false;
+    if (!copied_[slot]) return;  // the image is simply rendered again next time
     transition(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
@@ -98,6 +104,8 @@ class OffscreenRenderer final : public RendererBase {
 
   std::array<Image, kFramesInFlight> colors_{};
   std::array<Buffer, kFramesInFlight> readback_{};
+  std::array<bool, kFramesInFlight> copied_{};
+  bool capture_requested_ = false;
 };
 
 }  // namespace

@@ -49,6 +49,7 @@ struct RendererOptions {
   bool ground = true;
   bool wireframe = false;                  // ignored where fillModeNonSolid is unsupported
   bool markers = true;
+  bool readback = true;                    // offscreen: copy every frame for read_pixels()
   float marker_size_px = 9.0f;
   Shading shading;
 };
@@ -87,12 +88,12 @@ class Renderer {
   // Text drawn at the top left of the following frames (ASCII, '\n' separates lines).
   virtual void set_overlay_text(const std::string& text) = 0;
 
-  // Waits for the GPU, then returns the last frame drawn as RGBA8 (offscreen: every frame is
-  // read back; window: the last frame drawn after capture_next_frame(), a copy of the swapchain
-  // image). Empty when there is no such frame yet.
+  // Waits for the GPU, then returns the last frame drawn as RGBA8 (offscreen: when it was
+  // copied, i.e. options.readback or capture_next_frame(); window: the last frame drawn after
+  // capture_next_frame(), a copy of the swapchain image). Empty when there is no such frame.
   virtual RgbaImage read_pixels() = 0;
-  // Window: the next presented frame is also copied to host memory for read_pixels().
-  virtual void capture_next_frame() {}
+  // The next frame drawn is also copied to host memory for read_pixels().
+  virtual void capture_next_frame() = 0;
   // Waits until the GPU is idle.
   virtual void finish() = 0;
 

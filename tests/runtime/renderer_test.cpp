@@ -295,6 +295,25 @@ TEST(Renderer, BaseColourTextureFollowsUvs) {
   EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
 }
 
+TEST(Renderer, ReadbackOnlyWhenAsked) {
+  RendererOptions o = bare_options();
+  o.readback = false;
+  BONELESS_OFFSCREEN_OR_SKIP(r, 64, 48, o);
+  const Mesh mesh = test_mesh();
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  const Camera cam = Camera::framing(bounding_box(mesh.positions));
+  r->draw(mesh.positions, {}, cam);
+  EXPECT_TRUE(r->read_pixels().empty());
+  r->capture_next_frame();
+  r->draw(mesh.positions, {}, cam);
+  const RgbaImage im = r->read_pixels();
+  ASSERT_EQ(im.width, 64u);
+  EXPECT_FALSE(is_background(im, 32, 24));
+  r->draw(mesh.positions, {}, cam);
+  EXPECT_TRUE(r->read_pixels().empty()) << "one capture per request";
+  EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
 TEST(Renderer, RejectsBadInput) {
   BONELESS_OFFSCREEN_OR_SKIP(r, 64, 64, bare_options());
   const Mesh mesh = make_icosphere(1);
