@@ -340,6 +340,19 @@ TEST_F(MeshIoTest, RoundTripThroughEveryWriter) {
   }
 }
 
+TEST_F(MeshIoTest, PointSetsRoundTrip) {
+  Mesh pts;
+  pts.positions = {{1, 2, 3}, {4, 5, 6}};
+  for (const char* ext : {".obj", ".ply", ".gltf", ".glb"}) {
+    SCOPED_TRACE(ext);
+    const fs::path p = dir_ / (std::string("pts") + ext);
+    write_mesh(pts, p);
+    const Mesh back = read_mesh(p);
+    EXPECT_EQ(back.positions, pts.positions);
+    EXPECT_EQ(back.triangle_count(), 0u);
+  }
+}
+
 TEST_F(MeshIoTest, GltfTextureReferenceSurvivesWriting) {
   Mesh m = test_mesh();
   m.base_color_texture = "skin.png";
