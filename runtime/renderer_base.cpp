@@ -135,7 +135,7 @@ RendererBase::RendererBase(const RendererOptions& options) : options_(options) {
   pool_ = std::make_unique<ThreadPool>(options.normal_threads);
 }
 
-RendererBase::~RendererBase() = default;
+RendererBase::~RendererBase() { destroy_base(); }
 
 void RendererBase::init(std::unique_ptr<VkContext> ctx, VkFormat color_format, VkExtent2D extent) {
   ctx_ = std::move(ctx);

@@ -52,7 +52,8 @@ class RendererBase : public Renderer {
   ~RendererBase() override;
   // Called by the target's constructor once the context and colour format are known.
   void init(std::unique_ptr<VkContext> ctx, VkFormat color_format, VkExtent2D extent);
-  void destroy_base();
+  void destroy_base();  // idempotent; also safe after a partial init()
+  bool initialized() const { return ctx_ != nullptr; }
   // (Re)creates the per-frame depth images for extent_.
   void create_depth_images();
 

@@ -16,6 +16,19 @@ namespace {
 class WindowRenderer final : public RendererBase {
  public:
   WindowRenderer(std::uint32_t width, std::uint32_t height, const RendererOptions& options) : RendererBase(options) {
+    std::unique_ptr<VkContext> ctx;
+    try {
+      open(width, height, options, ctx);
+    } catch (...) {
+      release(ctx.get());  // the destructor does not run for a constructor that throws
+      throw;
+    }
+  }
+
+  ~WindowRenderer() override { release(nullptr); }
+
+ private:
+  void open(std::uint32_t width, std::uint32_t height, const RendererOptions& options, std::unique_ptr<VkContext>& ctx) {
     if (!glfwInit())
       throw std::runtime_error(
           "cannot open a window: no display (set DISPLAY, run under xvfb-run, or use `boneless render` for video)");
@@ -52,20 +65,22 @@ class WindowRenderer final : public RendererBase {
     co.synchronization_validation = options.synchronization_validation;
     co.instance_extensions.assign(exts, exts + n);
     co.need_swapchain = true;
-    auto ctx = std::make_unique<VkContext>(co);
+    ctx = std::make_unique<VkContext>(co);
     vk_check(glfwCreateWindowSurface(ctx->instance(), window_, nullptr, &surface_), "glfwCreateWindowSurface");
-    instance_ = ctx->instance();
     ctx->pick_device(surface_);
     const VkFormat format = choose_format(ctx->physical());
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window_, &fw, &fh);
+    instance_ = ctx->instance();
     init(std::move(ctx), format, {std::max(1u, static_cast<std::uint32_t>(fw)), std::max(1u, static_cast<std::uint32_t>(fh))});
     for (auto& s : acquired_) s = make_semaphore();
     create_swapchain();
   }
 
-  ~WindowRenderer() override {
-    if (instance_) {
+  // Releases whatever exists, in order: swapchain objects, surface (before its instance), the
+  // device and instance, the window, GLFW. `local`: the context when init() has not taken it.
+  void release(VkContext* local) {
+    if (initialized()) {
       finish();
       destroy_swapchain_images();
       if (swapchain_) vkDestroySwapchainKHR(device(), swapchain_, nullptr);
@@ -74,10 +89,17 @@ class WindowRenderer final : public RendererBase {
       ctx().destroy(capture_);
       vkDestroySurfaceKHR(instance_, surface_, nullptr);
       destroy_base();
+    } else if (local && surface_) {
+      vkDestroySurfaceKHR(local->instance(), surface_, nullptr);
     }
+    surface_ = VK_NULL_HANDLE;
     if (window_) glfwDestroyWindow(window_);
+    window_ = nullptr;
     if (glfw_) glfwTerminate();
+    glfw_ = false;
   }
+
+ public:
 
   RgbaImage read_pixels() override {
     finish();
