@@ -14,18 +14,16 @@
 namespace boneless::runtime {
 namespace {
 
+// Skips only without a display or without any Vulkan device; with both, a window that does
+// not open is a failure (that is what CI under xvfb-run checks).
 std::unique_ptr<Renderer> open_window(std::uint32_t w, std::uint32_t h, const RendererOptions& o, std::string& why) {
   boneless::test::prepare_vulkan_env();
   if (!std::getenv("DISPLAY")) {
     why = "no DISPLAY (run under xvfb-run)";
     return nullptr;
   }
-  try {
-    return Renderer::create(RenderTarget::kWindow, w, h, o);
-  } catch (const std::runtime_error& e) {
-    why = e.what();
-    return nullptr;
-  }
+  if (!boneless::test::try_offscreen(16, 16, {}, why)) return nullptr;
+  return Renderer::create(RenderTarget::kWindow, w, h, o);
 }
 
 TEST(Window, PresentsResizesScreenshotsAndCloses) {
