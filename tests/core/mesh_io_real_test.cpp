@@ -287,6 +287,28 @@ void expect_skin_consistent(const GltfAsset& a, bool weights_sum_to_one = true) 
   }
 }
 
+// In these files the rest pose is the bind pose: for every joint,
+// inverse(world(mesh node)) * world(joint) * inverse_bind_matrix = identity. This checks node
+// TRS / matrix decoding, the parent chain and the column-major inverse bind matrices.
+// (SimpleSkin's bind pose differs from its rest pose, so it is not in the list.)
+TEST(RealMeshIo, RestPoseIsBindPose) {
+  for (const char* f : {"gltf/Fox.glb", "gltf/CesiumMan.glb", "gltf/RiggedSimple.glb"}) {
+    SCOPED_TRACE(f);
+    if (!std::filesystem::exists(test::data_file(f))) {
+      std::cout << "[ skip ] real data not found: " << test::data_file(f) << "\n";
+      continue;
+    }
+    const GltfAsset a = read_gltf(test::data_file(f));
+    ASSERT_GE(a.mesh_node, 0);
+    const Mat4d to_mesh = a.world_matrix(a.mesh_node).inverse();
+    const GltfSkin& s = a.skins.at(std::size_t(a.nodes[std::size_t(a.mesh_node)].skin));
+    for (std::size_t j = 0; j < s.joints.size(); ++j) {
+      const Mat4d m = to_mesh * a.world_matrix(s.joints[j]) * s.inverse_bind_matrices[j];
+      EXPECT_LT((m - Mat4d::Identity()).cwiseAbs().maxCoeff(), 1e-4) << "joint " << j;
+    }
+  }
+}
+
 TEST(RealMeshIo, FoxGlbSkinAnimationsAndSeams) {
   BONELESS_REQUIRE_DATA("gltf/Fox.glb");
   const GltfAsset a = read_gltf(test::data_file("gltf/Fox.glb"));
