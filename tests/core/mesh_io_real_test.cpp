@@ -292,6 +292,7 @@ void expect_skin_consistent(const GltfAsset& a, bool weights_sum_to_one = true) 
 // TRS / matrix decoding, the parent chain and the column-major inverse bind matrices.
 // (SimpleSkin's bind pose differs from its rest pose, so it is not in the list.)
 TEST(RealMeshIo, RestPoseIsBindPose) {
+  BONELESS_REQUIRE_DATA("gltf");
   for (const char* f : {"gltf/Fox.glb", "gltf/CesiumMan.glb", "gltf/RiggedSimple.glb"}) {
     SCOPED_TRACE(f);
     if (!std::filesystem::exists(test::data_file(f))) {
@@ -352,6 +353,7 @@ TEST(RealMeshIo, CesiumManAndRiggedSimpleAndSimpleSkin) {
     std::size_t nodes, vertices, triangles, joints, channels;
     bool weights_sum_to_one;
   };
+  BONELESS_REQUIRE_DATA("gltf");
   const Case cases[] = {{"gltf/CesiumMan.glb", 22, 3273, 4672, 19, 57, false},
                         {"gltf/RiggedSimple.glb", 5, 96, 188, 2, 6, true},
                         {"gltf/SimpleSkin_simple_skin.gltf", 3, 10, 8, 2, 1, true}};
@@ -378,6 +380,7 @@ TEST(RealMeshIo, CesiumManAndRiggedSimpleAndSimpleSkin) {
 TEST(RealMeshIo, RoundTripThroughEveryWriter) {
   const char* files[] = {"meshes/common-3d-test-models/horse.ply", "meshes/common-3d-test-models/spot_triangulated.obj",
                          "gltf/Fox.glb", "meshes/cgal/double-torus-example.off"};
+  BONELESS_REQUIRE_DATA("meshes");
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("boneless_real_rt_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   for (const char* f : files) {
