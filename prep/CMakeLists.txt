@@ -4,8 +4,11 @@
 add_library(boneless_prep STATIC
   gltf_skinning.cpp
   marker_suggest.cpp
-  accuracy.cpp)
+  accuracy.cpp
+  marker_mapping.cpp
+  preview.cpp)
 add_library(boneless::prep ALIAS boneless_prep)
 target_include_directories(boneless_prep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_prep PUBLIC boneless::core)
-target_link_libraries(boneless_prep PUBLIC boneless::solver PRIVATE nlohmann_json::nlohmann_json)
+find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)  # Debian libstb-dev: stb_image_write
+target_link_libraries(boneless_prep PUBLIC boneless::solver PRIVATE nlohmann_json::nlohmann_json ${BONELESS_STB_LIBRARY})

@@ -2,3 +2,5 @@
 boneless_test(NAME prep_gltf_skinning_test SOURCES gltf_skinning_test.cpp LIBS boneless::prep)
 boneless_test(NAME prep_marker_suggest_test SOURCES marker_suggest_test.cpp LIBS boneless::prep)
 boneless_test(NAME prep_accuracy_test SOURCES accuracy_test.cpp LIBS boneless::prep nlohmann_json::nlohmann_json)
+boneless_test(NAME prep_marker_mapping_test SOURCES marker_mapping_test.cpp LIBS boneless::prep)
+boneless_test(NAME prep_preview_test SOURCES preview_test.cpp LIBS boneless::prep)

@@ -1,0 +1,146 @@
+// `boneless map MESH CLIP -o MAP.json [--frame K] [--png preview.png]`: automatic marker-to-vertex
+// mapping (prep/marker_mapping.h). The clip (C3D or BVH) is read through mocap_io's
+// MarkerStream; the chosen frame (default: the first frame where every marker is valid) is
+// aligned to the mesh and every marker snapped to a vertex. Prints one line per marker with its
+// distance to the surface and flags, writes the marker map, and optionally a preview picture of
+// the mesh with the markers and their labels from the front and the side.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/command.h"
+#include "core/error.h"
+#include "core/marker_map.h"
+#include "core/mesh_io.h"
+#include "mocap_io/marker_stream.h"
+#include "mocap_io/retarget.h"
+#include "prep/marker_mapping.h"
+#include "prep/preview.h"
+
+namespace boneless::cli {
+namespace {
+
+struct MapOptions {
+  std::string mesh, clip, output, png, mesh_up = "+y", clip_up, group;
+  std::int64_t frame = -1;
+  double too_far = 0.05;
+  int headings = 12;
+  bool no_icp = false, icp_scale = false;
+};
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+Registration reg{{"map", "map mocap markers onto mesh vertices automatically (align + ICP + snap)", [](CLI::App& sub) {
+                    auto o = std::make_shared<MapOptions>();
+                    sub.add_option("mesh", o->mesh, "mesh file (OBJ, PLY, OFF, glTF)")->required();
+                    sub.add_option("clip", o->clip, "C3D or BVH clip")->required();
+                    sub.add_option("-o,--output", o->output, "marker map JSON to write")->required();
+                    sub.add_option("--frame", o->frame, "frame to align (default: first with every marker valid)");
+                    sub.add_option("--png", o->png, "preview picture (front and side, labelled markers)");
+                    sub.add_option("--mesh-up", o->mesh_up, "the mesh's up axis (default +y)");
+                    sub.add_option("--clip-up", o->clip_up, "the clip's up axis (default: detected)");
+                    sub.add_option("--too-far", o->too_far, "flag distance as a fraction of height (default 0.05)");
+                    sub.add_option("--headings", o->headings, "heading candidates tried (default 12)");
+                    sub.add_flag("--no-icp", o->no_icp, "coarse alignment only");
+                    sub.add_flag("--icp-scale", o->icp_scale,
+                                 "let ICP refine the scale (default: scale from the heights, rigid ICP)");
+                    sub.add_option("--group", o->group,
+                                   "map onto this face group only (default: a group named 'body' when the mesh has "
+                                   "one, else everything); the largest connected part is used");
+                    return std::function<int()>([o] {
+                      const Mesh mesh = read_mesh(o->mesh);
+                      auto stream = mocap::open_marker_stream(o->clip);
+                      const std::int64_t nframes = stream->frame_count();
+                      if (nframes <= 0) throw InputError(o->clip, "", "the clip has no frames");
+                      const auto mesh_up = mocap::parse_axis(o->mesh_up);
+                      if (!mesh_up) throw InputError("", "--mesh-up", "expected x, y, z with an optional sign");
+                      prep::MappingOptions opt;
+                      opt.mesh_up = mesh_up->vector().cast<float>();
+                      if (!o->clip_up.empty()) {
+                        const auto a = mocap::parse_axis(o->clip_up);
+                        if (!a) throw InputError("", "--clip-up", "expected x, y, z with an optional sign");
+                        opt.markers_up = a->vector().cast<float>();
+                      } else {
+                        opt.markers_up = mocap::detect_up_axis(*stream).vector().cast<float>();
+                      }
+                      opt.too_far_fraction = o->too_far;
+                      opt.headings = o->headings;
+                      opt.icp = !o->no_icp;
+                      opt.scale = o->icp_scale;
+                      const std::string ext = lower(std::filesystem::path(o->clip).extension().string());
+                      opt.interior_points = ext == ".bvh";  // BVH joints sit inside the body
+                      opt.target_label = o->group;
+                      if (opt.target_label.empty())
+                        for (const std::string& g : mesh.label_names)
+                          if (lower(g) == "body") opt.target_label = g;
+                      if (!opt.target_label.empty()) std::printf("mapping onto face group '%s'\n", opt.target_label.c_str());
+
+                      mocap::MarkerFrame frame;
+                      std::int64_t k = o->frame;
+                      if (k >= 0) {
+                        if (k >= nframes)
+                          throw InputError(o->clip, "--frame", "frame " + std::to_string(k) + " past the last (" +
+                                                                   std::to_string(nframes - 1) + ")");
+                        stream->read(k, frame);
+                      } else {
+                        std::int64_t best = -1;
+                        std::size_t best_valid = 0;
+                        for (std::int64_t f = 0; f < nframes; ++f) {
+                          stream->read(f, frame);
+                          std::size_t nv = 0;
+                          for (auto v : frame.valid) nv += v != 0;
+                          if (nv > best_valid) best_valid = nv, best = f;
+                          if (nv == frame.valid.size()) break;
+                        }
+                        k = best < 0 ? 0 : best;
+                        stream->read(k, frame);
+                      }
+                      std::vector<std::string> labels = stream->labels();
+                      prep::MappingResult r;
+                      try {
+                        r = prep::map_markers(mesh, labels, frame.positions, frame.valid, opt);
+                      } catch (const InputError& e) {
+                        throw InputError(e.reason().find("face group") != std::string::npos ? o->mesh : o->clip,
+                                         "frame " + std::to_string(k), e.reason());
+                      }
+                      MarkerMap map;
+                      for (const auto& m : r.markers)
+                        if (m.used) map.markers.push_back({m.name, m.vertex});
+                      write_marker_map(map, o->output);
+                      std::printf("frame %lld of %s onto %s: scale %.6g, heading %.0f deg, %d ICP iterations, RMS %.4g (%.2f %% of height %.4g)\n",
+                                  static_cast<long long>(k), o->clip.c_str(), o->mesh.c_str(), r.scale, r.heading_deg,
+                                  r.iterations, r.rms, 100.0 * r.rms / r.height, r.height);
+                      std::size_t flagged = 0;
+                      for (const auto& m : r.markers) {
+                        if (!m.used) {
+                          std::printf("  %-16s (not valid in the frame)\n", m.name.c_str());
+                          continue;
+                        }
+                        flagged += m.too_far || m.shared_vertex;
+                        std::printf("  %-16s vertex %7u  distance %.4g (%.2f %%)%s%s\n", m.name.c_str(), m.vertex,
+                                    double(m.distance), 100.0 * m.distance / r.height, m.too_far ? "  TOO FAR" : "",
+                                    m.shared_vertex ? "  SHARED VERTEX (moved to the next free one)" : "");
+                      }
+                      std::printf("%zu markers mapped, %zu flagged -> %s\n", map.markers.size(), flagged, o->output.c_str());
+                      if (!o->png.empty()) {
+                        std::vector<prep::PreviewMarker> pm;
+                        for (const auto& m : r.markers)
+                          if (m.used)
+                            pm.push_back({m.name, mesh.positions[m.vertex], m.too_far || m.shared_vertex});
+                        prep::PreviewOptions po;
+                        po.up = opt.mesh_up;
+                        Mesh part;  // only the part mapped onto: helper geometry would hide it
+                        part.positions = mesh.positions;
+                        for (std::uint32_t f : r.target_triangles) part.triangles.push_back(mesh.triangles[f]);
+                        prep::write_preview_png(part, pm, po, o->png);
+                        std::printf("preview -> %s\n", o->png.c_str());
+                      }
+                      return kExitOk;
+                    });
+                  }}};
+
+}  // namespace
+}  // namespace boneless::cli
