@@ -14,7 +14,9 @@ namespace boneless::detail {
 std::string read_whole_file(const std::filesystem::path& path);
 
 // A file's bytes, memory-mapped read-only (no copy), or read into memory where mapping is
-// not possible (pipes, empty files). Throws like read_whole_file. Not copyable.
+// not possible (pipes, empty files). Throws like read_whole_file. Not copyable. Caller's
+// rule: the file must not be truncated by another process while it is mapped (the mapping
+// would fault); output files are replaced by rename (atomic_file.h), which is safe.
 class FileBytes {
  public:
   explicit FileBytes(const std::filesystem::path& path);
