@@ -80,9 +80,13 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   const double eps = 1e-8 * (n_ > 0 && trace > 0.0 ? trace / double(n_) : 1.0);
   // A freed marker's own residual row is not in K (its ring coupling would bias the all-fixed
   // case); its self-curvature (1 on the diagonal) is, so a freed marker's step is well scaled.
+  // (Diagonal entries of fixed markers are eliminated by the Schur complement.)
   std::vector<Eigen::Triplet<double>> diag;
   for (std::uint32_t i = 0; i < n_; ++i)
-    diag.emplace_back(i, i, eps + (is_marker_[i] && terms.kinds[i] != EncodingKind::kNone ? 1.0 : 0.0));
+    // A vertex without its own residual (ill-conditioned or non-manifold ring) is only seen
+    // through its neighbours' weights, which understate its curvature: give it unit self-
+    // curvature too, or its steps can be orders of magnitude too long.
+    diag.emplace_back(i, i, eps + (is_marker_[i] || terms.kinds[i] == EncodingKind::kNone ? 1.0 : 0.0));
   Eigen::SparseMatrix<double> id(n_, n_);
   id.setFromTriplets(diag.begin(), diag.end());
   k += id;

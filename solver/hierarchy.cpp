@@ -27,7 +27,7 @@ void EncodedSet::push(std::uint32_t v, std::span<const std::uint32_t> ring_ids, 
     weights.insert(weights.end(), ring_ids.size(), 0.0f);
   }
   offsets.push_back(static_cast<std::uint32_t>(ring.size()));
-  coef.push_back(enc.coef);
+  coef.push_back(enc.kind == EncodingKind::kNone ? Vec3f::Zero() : enc.coef);
   kinds.push_back(enc.kind);
 }
 
@@ -57,7 +57,7 @@ VertexEncoding encode_in(const CollapseMesh& cm, std::uint32_t v, std::span<cons
   VertexEncoding enc = encode_vertex(cm.position(v), pos, boundary);
   if (check_sensitivity && enc.kind != EncodingKind::kNone &&
       encoding_sensitivity(enc.kind, enc.weights, enc.coef, pos) > kMaxSensitivity)
-    enc.kind = EncodingKind::kNone;
+    enc = VertexEncoding{};
   return enc;
 }
 
@@ -115,7 +115,9 @@ Hierarchy build_hierarchy(std::span<const Vec3d> positions, std::span<const Tri>
       if (!cm.alive(v)) continue;
       bool boundary = false;
       VertexEncoding enc;
-      if (cm.ring(v, ring, boundary)) enc = encode_in(cm, v, ring, boundary);
+      // Ill-conditioned encodings (vertex far above a thin or tiny ring) would make the fixed
+      // Hessian a poor model of G; such a vertex is an unknown without its own residual.
+      if (cm.ring(v, ring, boundary)) enc = encode_in(cm, v, ring, boundary, true);
       if (enc.kind == EncodingKind::kNone) ring.clear();
       h.opt.push(v, ring, enc);
     }
