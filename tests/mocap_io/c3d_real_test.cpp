@@ -112,6 +112,12 @@ TEST_P(ManifestTest, OpensAndAgreesWithManifest) {
     }
   }
   EXPECT_EQ(invalid, m.invalid);
+  // The inspect summary agrees and serialises (labels with odd bytes stay valid JSON).
+  const auto j = inspect_json(test::data_file(m.path), I.frames > 0 ? "0:1" : "");
+  EXPECT_EQ(j["frames"], m.frames);
+  EXPECT_EQ(j["gaps"]["invalid_samples"], m.invalid);
+  EXPECT_FALSE(j.dump().empty());
+  EXPECT_FALSE(inspect_text(test::data_file(m.path)).empty());
   // Reading past the end is a clean error naming the frame.
   try {
     r.read_frame(I.frames, f);

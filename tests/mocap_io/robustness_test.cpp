@@ -66,7 +66,9 @@ void c3d_truncations(const std::vector<std::uint8_t>& full) {
       ASSERT_EQ(got[static_cast<std::size_t>(f)].xyz, original[static_cast<std::size_t>(f)].xyz) << "length " << len;
     }
   }
-  if (n > 1) EXPECT_GT(prefixes, 0);  // a one-frame file has no shorter prefix
+  if (n > 1) {
+    EXPECT_GT(prefixes, 0);  // a one-frame file has no shorter prefix
+  }
 }
 
 void c3d_corruptions(const std::vector<std::uint8_t>& full) {
