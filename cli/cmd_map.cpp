@@ -23,6 +23,7 @@ namespace {
 struct MapOptions {
   std::string mesh, clip, output, png, mesh_up = "+y", clip_up, group;
   std::int64_t frame = -1;
+  int scan = 0;
   double too_far = 0.05;
   int headings = 12;
   bool no_icp = false, icp_scale = false;
@@ -39,6 +40,8 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                     sub.add_option("clip", o->clip, "C3D or BVH clip")->required();
                     sub.add_option("-o,--output", o->output, "marker map JSON to write")->required();
                     sub.add_option("--frame", o->frame, "frame to align (default: first with every marker valid)");
+                    sub.add_option("--scan", o->scan,
+                                   "try N evenly spaced frames (every marker valid) and keep the best fit (lowest RMS)");
                     sub.add_option("--png", o->png, "preview picture (front and side, labelled markers)");
                     sub.add_option("--mesh-up", o->mesh_up, "the mesh's up axis (default +y)");
                     sub.add_option("--clip-up", o->clip_up, "the clip's up axis (default: detected)");
@@ -99,12 +102,27 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                         stream->read(k, frame);
                       }
                       std::vector<std::string> labels = stream->labels();
-                      prep::MappingResult r;
-                      try {
-                        r = prep::map_markers(mesh, labels, frame.positions, frame.valid, opt);
-                      } catch (const InputError& e) {
-                        throw InputError(e.reason().find("face group") != std::string::npos ? o->mesh : o->clip,
-                                         "frame " + std::to_string(k), e.reason());
+                      auto fit = [&](std::int64_t f, const mocap::MarkerFrame& fr) {
+                        try {
+                          return prep::map_markers(mesh, labels, fr.positions, fr.valid, opt);
+                        } catch (const InputError& e) {
+                          throw InputError(e.reason().find("face group") != std::string::npos ? o->mesh : o->clip,
+                                           "frame " + std::to_string(f), e.reason());
+                        }
+                      };
+                      prep::MappingResult r = fit(k, frame);
+                      if (o->scan > 0 && o->frame < 0) {
+                        const int n = std::max(1, o->scan);
+                        for (int i = 0; i < n; ++i) {
+                          const std::int64_t f = std::int64_t((double(i) + 0.5) * double(nframes) / n);
+                          mocap::MarkerFrame fr;
+                          stream->read(f, fr);
+                          bool all = true;
+                          for (auto v : fr.valid) all = all && v != 0;
+                          if (!all) continue;
+                          prep::MappingResult cand = fit(f, fr);
+                          if (cand.rms / cand.height < r.rms / r.height) r = std::move(cand), k = f;
+                        }
                       }
                       MarkerMap map;
                       for (const auto& m : r.markers)

@@ -8,8 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <cstdio>
-#include <cstdlib>
 #include <cctype>
 #include <cstring>
 
@@ -311,7 +309,6 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
   }
   if (!(phi - plo > 0) || !(res.height > 0)) throw InputError("", "", "markers or mesh have no extent along up");
   const double s0 = res.height / (phi - plo);
-  if (std::getenv("BONELESS_MAP_DEBUG")) std::fprintf(stderr, "marker up %g %g %g, marker height %g, mesh height %g, s0 %g\n", mup.x(), mup.y(), mup.z(), phi - plo, res.height, s0);
 
   std::vector<Vec3d> x(used_pts.size());
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = used_pts[i].cast<double>();
@@ -419,9 +416,6 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
     for (auto [l, r] : pairs) c.sides_correct += (sim.apply(x[l]) - sim.apply(x[r])).dot(mesh_left) > 0;
     // A candidate with most left markers on the mesh's left beats any that has them mirrored.
     const bool sided = pairs.empty() || 2 * c.sides_correct > pairs.size();
-    if (std::getenv("BONELESS_MAP_DEBUG"))
-      std::fprintf(stderr, "heading %.0f score %.6g rms %.4g scale %.4g it %d sides %zu/%zu\n", c.heading, c.score, c.rms,
-                   c.sim.s, c.iterations, c.sides_correct, pairs.size());
     if ((sided && !best_sided) || (sided == best_sided && c.score < best.score - 1e-12 * res.height * res.height)) {
       best = c;
       best_sided = sided;
