@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 
@@ -107,10 +108,16 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
       if (frame_.valid[i]) bounds_.extend(frame_.targets[i]);
   }
   BoundingBox rest = bounding_box(rig_->mesh.positions);
+  float lowest_rest_marker = std::numeric_limits<float>::infinity();
+  for (std::size_t k = 0; k < rig_->marker_count(); ++k)
+    if (binding_of_marker_[k] >= 0)
+      lowest_rest_marker = std::min(lowest_rest_marker, rig_->mesh.positions[rig_->marker_file_vertices[k]].y());
+  ground_ = bounds_.empty() ? rest.min.y() : bounds_.min.y() - (lowest_rest_marker - rest.min.y());
   if (!bounds_.empty()) {
-    Vec3f pad = Vec3f::Constant(0.15f * rest.diagonal());
+    Vec3f pad = Vec3f::Constant(0.05f * rest.diagonal());
     bounds_.min -= pad;
     bounds_.max += pad;
+    bounds_.min.y() = ground_;  // the player puts the floor at the bottom of the box
   }
   records_.reserve(std::size_t(end_ - first_));
 }

@@ -50,6 +50,9 @@ class ClipSource : public runtime::FrameSource {
   std::int64_t clip_frame(std::size_t index) const;
   void produce(std::size_t index, runtime::SourceFrame& out) override;
   BoundingBox bounds() const override { return bounds_; }
+  // Height of the floor in model space (+y up): the lowest the markers go, less how far the
+  // lowest marker sits above the mesh's lowest point at rest.
+  float ground_height() const { return ground_; }
 
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::vector<DecodeRecord>& records() const { return records_; }
@@ -69,6 +72,7 @@ class ClipSource : public runtime::FrameSource {
   double rate_ = 30.0, output_rate_ = 30.0;
   std::size_t matched_ = 0;
   BoundingBox bounds_;
+  float ground_ = 0.0f;
   std::vector<std::string> warnings_;
   std::vector<DecodeRecord> records_;
   mocap::RetargetFrame frame_;

@@ -9,6 +9,7 @@
 #include "cli/progress.h"
 #include "core/error.h"
 #include "core/mesh_io.h"
+#include "runtime/frame_output.h"
 #include "runtime/point_cache.h"
 
 namespace boneless::cli {
@@ -27,9 +28,10 @@ Registration reg{{"export", "Export a decoded clip as a PC2 point cache or an OB
                     return std::function<int()>([o] {
                       const std::filesystem::path out(o->output);
                       const bool pc2 = out.extension() == ".pc2";
-                      const bool obj_sequence = out.extension() == ".obj" && is_frame_pattern(o->output);
+                      const bool obj_sequence = out.extension() == ".obj" && o->output.find('%') != std::string::npos;
                       if (!pc2 && !obj_sequence)
                         throw InputError(o->output, "", "expected a .pc2 file or an OBJ pattern like frames_%05d.obj");
+                      if (obj_sequence) runtime::expand_frame_pattern(o->output, 0);  // a bad pattern fails now
                       auto source = make_clip_source(o->request);
                       const solver::Rig& rig = source->rig();
                       Mesh frame_mesh = rig.mesh;
@@ -47,7 +49,7 @@ Registration reg{{"export", "Export a decoded clip as a PC2 point cache or an OB
                           cache->write_frame(frame.positions);
                         } else {
                           frame_mesh.positions = frame.positions;
-                          write_mesh(frame_mesh, format_frame_path(o->output, i));
+                          write_mesh(frame_mesh, runtime::expand_frame_pattern(o->output, i));
                         }
                         bar.update(double(i + 1) / double(source->frame_count()));
                       }

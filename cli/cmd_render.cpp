@@ -6,8 +6,7 @@
 #include "cli/playback.h"
 #include "cli/progress.h"
 #include "core/error.h"
-#include "runtime/image.h"
-#include "runtime/video_writer.h"
+#include "runtime/frame_output.h"
 
 namespace boneless::cli {
 namespace {
@@ -32,28 +31,15 @@ Registration reg{{"render", "Render a clip on a rig headless, to MP4 or a PNG se
                       if (r.fps < 0) throw InputError("--fps", "", "must be positive");
                       r.target = runtime::RenderTarget::kOffscreen;
                       r.real_time = false;
-                      std::unique_ptr<runtime::VideoWriter> video;
-                      const bool png = o->output.find('%') != std::string::npos;
-                      if (png) {
-                        if (!is_frame_pattern(o->output))
-                          throw InputError(o->output, "", "an image sequence needs one %d-style frame number, e.g. out_%05d.png");
-                      }
+                      auto source = make_clip_source(r);
+                      // Opened before the first frame so a bad name fails before any work.
+                      auto output = runtime::open_frame_output(o->output, r.width, r.height, source->frame_rate());
                       ProgressBar bar("render");
                       std::size_t written = 0;
-                      auto source = make_clip_source(r);
-                      const double fps = source->frame_rate();
-                      r.on_frame = [&](std::size_t frame, const runtime::RgbaImage& pixels) {
-                        if (png) {
-                          runtime::write_png(pixels, format_frame_path(o->output, written));
-                        } else {
-                          if (!video) video = std::make_unique<runtime::VideoWriter>(o->output, r.width, r.height, fps);
-                          video->write_frame(pixels);
-                        }
-                        ++written;
-                      };
+                      r.on_frame = [&](std::size_t, const runtime::RgbaImage& pixels) { output->write(written++, pixels); };
                       r.on_progress = [&](std::size_t done, std::size_t total) { bar.update(double(done) / double(total)); };
                       run_playback(r, *source);
-                      if (video) video->close();
+                      output->close();
                       bar.done();
                       std::fprintf(stderr, "wrote %zu frames to %s\n", written, o->output.c_str());
                       return kExitOk;

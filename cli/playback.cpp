@@ -1,12 +1,12 @@
 #include "cli/playback.h"
 
-#include <cctype>
 #include <charconv>
 #include <cstdio>
 #include <thread>
 
 #include "core/error.h"
 #include "mocap_io/retarget.h"
+#include "runtime/texture.h"
 #include "solver/rig_file.h"
 
 namespace boneless::cli {
@@ -18,29 +18,6 @@ void add_clip_options(CLI::App& sub, PlaybackRequest& r) {
   sub.add_option("--scale", r.bvh_scale, "clip units to model units (default: from C3D POINT:UNITS; BVH 1)");
   sub.add_option("--up", r.up_axis, "the clip's up axis (x, y, z, -z, ...; default: detected)");
   sub.add_option("--threads", r.threads, "decoder threads (default: all cores)");
-}
-
-bool is_frame_pattern(const std::string& s) {
-  int conversions = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] != '%') continue;
-    if (i + 1 < s.size() && s[i + 1] == '%') {
-      ++i;
-      continue;
-    }
-    std::size_t j = i + 1;
-    while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
-    if (j >= s.size() || s[j] != 'd') return false;
-    ++conversions;
-    i = j;
-  }
-  return conversions == 1;
-}
-
-std::string format_frame_path(const std::string& pattern, std::size_t frame) {
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, pattern.c_str(), int(frame));
-  return buf;
 }
 
 void parse_size(const std::string& text, std::uint32_t& width, std::uint32_t& height) {
@@ -85,15 +62,18 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   ro.wireframe = request.wireframe;
   ro.title = "boneless - " + request.clip.filename().string();
   auto renderer = runtime::Renderer::create(request.target, request.width, request.height, ro);
+  // The rig keeps the mesh's texture reference, relative to the mesh file; a texture file
+  // beside the rig is found, one embedded in the original glTF is not (drawn untextured).
   runtime::RgbaImage texture;
-  const std::string& tex = rig.mesh.base_color_texture;
-  if (!tex.empty() && !tex.starts_with("embedded:") && rig.mesh.has_uvs()) {
-    std::filesystem::path p = request.rig.parent_path() / tex;
-    if (std::filesystem::exists(p)) texture = runtime::read_image(p);
+  try {
+    texture = runtime::load_base_color_texture(rig.mesh, request.rig);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "boneless: warning: drawing without texture: %s\n", e.what());
   }
   renderer->set_mesh(rig.mesh.vertex_count(), rig.mesh.triangles,
                      texture.empty() ? std::span<const Vec2f>() : std::span<const Vec2f>(rig.mesh.uvs), texture);
 
+  renderer->set_ground_height(source.ground_height());
   runtime::PlayerOptions po;
   po.real_time = request.real_time;
   po.loop = request.loop;

@@ -44,10 +44,6 @@ struct PlaybackResult {
 // Adds the options every rig + clip command shares: RIG CLIP, --frames, --scale, --up, --threads.
 void add_clip_options(CLI::App& sub, PlaybackRequest& request);
 
-// Output file patterns for frame sequences: exactly one integer conversion (%d, %05d ...).
-bool is_frame_pattern(const std::string& pattern);
-std::string format_frame_path(const std::string& pattern, std::size_t frame);
-
 // Parses "WxH" (both even, 16..8192); throws InputError naming `--size` otherwise.
 void parse_size(const std::string& text, std::uint32_t& width, std::uint32_t& height);
 

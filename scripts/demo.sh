@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # README command 1: installs the packages, builds, and runs the main job on the bundled
-# default character (a generated humanoid), writing its outputs to ./out.
+# default: a generated humanoid walks to a generated C3D clip, baked and played in a window
+# when a display exists, else rendered to out/demo.mp4. Extra arguments go to `boneless demo`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
-mkdir -p out
-./build/cli/boneless generate humanoid --vertices 50000 -o out/humanoid.glb --markers out/humanoid.markers.json
-./build/cli/boneless inspect out/humanoid.glb
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$(mktemp -d /tmp/boneless-xdg.XXXXXX)}
+chmod 700 "$XDG_RUNTIME_DIR"
+./build/cli/boneless demo -o out "$@"
