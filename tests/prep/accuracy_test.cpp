@@ -1,5 +1,5 @@
 // The accuracy harness on a skinned capsule built in code (two joints, the upper one bending),
-// and on the real sample characters (label `real`): frame counts, the dropped subset, exact
+// (the real samples are in accuracy_real_test.cpp): frame counts, the dropped subset, exact
 // agreement where the animation does not move the mesh, error that grows with the motion, and
 // the JSON fields the issue asks for.
 #include <gtest/gtest.h>
@@ -10,7 +10,6 @@
 #include "core/gltf_io.h"
 #include "core/shapes.h"
 #include "prep/accuracy.h"
-#include "support/test_data.h"
 
 namespace boneless::prep {
 namespace {
@@ -138,20 +137,6 @@ TEST(Accuracy, JsonHasTheReportedFields) {
   EXPECT_EQ(j["per_frame"].size(), r.frames.size());
   EXPECT_EQ(j["markers"].get<std::size_t>(), 12u);
   EXPECT_FALSE(accuracy_text(r).empty());
-}
-
-TEST(AccuracyReal, RiggedSimpleRuns) {
-  BONELESS_REQUIRE_DATA("gltf/RiggedSimple.glb");
-  const GltfAsset a = read_gltf(test::data_file("gltf/RiggedSimple.glb"));
-  AccuracyOptions opt;
-  opt.markers = 20;
-  opt.fps = 10;
-  const AccuracyReport r = run_accuracy(a, opt, "RiggedSimple");
-  EXPECT_EQ(r.frames.size(), 21u);  // keys 1/24 .. 50/24 s
-  EXPECT_NEAR(r.height, 9.15, 0.01);
-  EXPECT_EQ(r.frames_fell_back, 0u);
-  EXPECT_GT(r.laplacian.mean_error_pct, 0.0);
-  EXPECT_TRUE(std::isfinite(r.boneless.max_error_pct));
 }
 
 }  // namespace
