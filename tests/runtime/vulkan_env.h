@@ -1,6 +1,6 @@
 // Test helpers for Vulkan tests: XDG_RUNTIME_DIR (the loader otherwise warns about Wayland),
-// the installed ICD drivers kept loaded (RTLD_NODELETE) so that LeakSanitizer still sees the
-// ~112 bytes lavapipe keeps after vkDestroyInstance as reachable, and skipping with the reason
+// the installed ICD drivers and layers kept loaded (RTLD_NODELETE) so that LeakSanitizer still
+// sees what lavapipe and the validation layer keep after vkDestroyInstance as reachable, and skipping with the reason
 // when no Vulkan device exists on the machine.
 #pragma once
 
@@ -18,13 +18,25 @@
 
 #include "runtime/renderer.h"
 
+// LeakSanitizer: the validation layer (vulkan-validationlayers 1.3.239) leaks a few KB of its
+// own per instance; with the layer kept loaded its frames are named and suppressed here, so a
+// leak anywhere else still fails the ASan run.
+extern "C" __attribute__((used, visibility("default"))) inline const char* __lsan_default_suppressions() {
+  return "leak:libVkLayer_khronos_validation.so\n";
+}
+
 namespace boneless::test {
 
 inline void keep_vulkan_drivers_loaded() {
   static const bool done = [] {
     std::error_code ec;
-    for (const char* dir : {"/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d"}) {
+    // Drivers, implicit layers and the validation layer: the ones a test process loads.
+    for (const char* dir : {"/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d", "/usr/share/vulkan/implicit_layer.d",
+                            "/usr/share/vulkan/explicit_layer.d"}) {
       for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (std::string(dir).find("explicit") != std::string::npos && name.find("khronos_validation") == std::string::npos)
+          continue;
         std::ifstream in(entry.path());
         const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         std::smatch m;
