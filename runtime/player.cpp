@@ -1,5 +1,6 @@
 // Player loop (see player.h): one worker thread runs FrameSource::produce one frame ahead of
-// the renderer; buffers are swapped, never copied, between the two threads.
+// the renderer; buffers are swapped, never copied, between the two threads. It plays the
+// per-frame reconstruction of chapter 6 (marker-driven deformation) but sees only positions.
 #include "runtime/player.h"
 
 #include <algorithm>
