@@ -25,6 +25,7 @@ struct AccuracyCliOptions {
   int animation = 0;
   unsigned threads = 1;
   bool no_laplacian = false;
+  double extremity = 1.0, curvature = 0.5;
   std::string output;
 };
 
@@ -41,6 +42,8 @@ Registration reg{{"accuracy", "vertex error of boneless vs a skinned glTF animat
                     sub.add_option("--animation", o->animation, "glTF animation index (default 0)");
                     sub.add_option("--threads", o->threads, "decoder threads (default 1)");
                     sub.add_flag("--no-laplacian", o->no_laplacian, "skip the Laplacian baseline");
+                    sub.add_option("--extremity-weight", o->extremity, "marker suggester bias toward extremities (1)");
+                    sub.add_option("--curvature-weight", o->curvature, "marker suggester bias toward curvature (0.5)");
                     sub.add_option("-o,--output", o->output, "also write the JSON here (atomically)");
                     return std::function<int()>([o] {
                       const GltfAsset asset = read_gltf(o->file);
@@ -52,6 +55,10 @@ Registration reg{{"accuracy", "vertex error of boneless vs a skinned glTF animat
                       opt.animation = o->animation;
                       opt.threads = o->threads;
                       opt.laplacian = !o->no_laplacian;
+                      opt.extremity_weight = o->extremity;
+                      opt.curvature_weight = o->curvature;
+                      if (!(o->extremity >= 0 && o->curvature >= 0))
+                        throw InputError("", "", "suggester weights must be non-negative");
                       const prep::AccuracyReport r = prep::run_accuracy(asset, opt, o->file);
                       const std::string json = prep::accuracy_json(r, o->per_frame);
                       if (!o->output.empty()) write_file_atomically(o->output, json);

@@ -97,6 +97,8 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
 
   SuggestOptions sopt;
   sopt.count = opt.markers;
+  sopt.extremity_weight = opt.extremity_weight;
+  sopt.curvature_weight = opt.curvature_weight;
   try {
     rep.marker_vertices = suggest_markers(rest, sopt);
   } catch (const InputError& e) {

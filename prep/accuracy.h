@@ -23,6 +23,7 @@ struct AccuracyOptions {
   std::uint64_t seed = 1;   // for the dropped subset
   unsigned threads = 1;     // decoder and bake threads
   bool laplacian = true;    // run the Laplacian baseline too
+  double extremity_weight = 1.0, curvature_weight = 0.5;  // marker suggester bias (marker_suggest.h)
   // Called after each frame with the fraction done (0..1), from the calling thread.
   std::function<void(double)> progress;
 };
