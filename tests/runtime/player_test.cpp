@@ -163,7 +163,9 @@ TEST(Player, RealTimeDropsFramesWhenTheSourceIsSlow) {
   std::size_t accounted = 0;
   for (std::size_t i = 0; i < player.stats().size(); ++i) {
     accounted += 1 + player.stats()[i].dropped;
-    if (i) EXPECT_GT(player.stats()[i].frame, player.stats()[i - 1].frame);
+    if (i) {
+      EXPECT_GT(player.stats()[i].frame, player.stats()[i - 1].frame);
+    }
   }
   EXPECT_EQ(player.stats().back().frame + 1, accounted) << "shown + dropped = frames passed";
 }
