@@ -21,7 +21,7 @@ namespace boneless::solver {
 
 struct DecoderSettings {
   unsigned threads = 1;  // total threads, the caller included (1 = no pool)
-  GaussNewtonOptions gauss_newton{.max_iterations = 6, .relative_tolerance = 2e-3};
+  GaussNewtonOptions gauss_newton{.max_iterations = 4, .relative_tolerance = 2e-3};
   bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
   // Jacobi sweeps v_i <- F_i(V) with the full-resolution encoding after the last level: they
