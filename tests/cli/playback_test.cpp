@@ -1,0 +1,118 @@
+// The player's CLI end to end on a small generated character and clip: the decoded frames
+// that `export` writes are the frames the decoder produces, `render` writes a video ffprobe
+// reads with the expected size and frame count, and `demo` runs headless.
+#include <gtest/gtest.h>
+
+#include "cli/clip_source.h"
+#include "core/humanoid.h"
+#include "core/shapes.h"
+#include "mocap_io/c3d_writer.h"
+#include "runtime/point_cache.h"
+#include "solver/rig_file.h"
+#include "support/run_command.h"
+
+namespace boneless {
+namespace {
+
+using test::quote;
+using test::run_command;
+
+const std::string kExe = BONELESS_EXE;
+
+struct Scene {
+  std::filesystem::path dir, rig, clip;
+};
+
+// A 5K humanoid rig and 24 frames of its walk at 60 Hz (mm), built once.
+const Scene& scene() {
+  static const Scene s = [] {
+    Scene s;
+    s.dir = std::filesystem::temp_directory_path() / ("boneless_play_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(s.dir);
+    s.rig = s.dir / "h.rig";
+    s.clip = s.dir / "walk.c3d";
+    Mesh mesh = make_humanoid(5000);
+    std::vector<solver::MarkerBinding> bindings;
+    for (auto& [name, v] : humanoid_landmarks(mesh)) bindings.push_back({name, v});
+    solver::save_rig(solver::bake_rig(mesh, bindings, {}), s.rig);
+    mocap::C3dWriteSpec spec;
+    spec.rate = 60;
+    for (const auto& m : humanoid_landmark_points()) spec.labels.push_back(m.name);
+    mocap::write_c3d(s.clip, spec, 24, [](std::int64_t k, mocap::C3dFrame& f) {
+      auto m = humanoid_walk_markers(double(k) / 60.0);
+      f.xyz.resize(m.size());
+      f.valid.assign(m.size(), 1);
+      for (std::size_t i = 0; i < m.size(); ++i) f.xyz[i] = m[i] * 1000.0f;
+    });
+    return s;
+  }();
+  return s;
+}
+
+TEST(Playback, ExportedPointCacheIsWhatTheDecoderProduces) {
+  const Scene& s = scene();
+  auto pc2 = s.dir / "anim.pc2";
+  auto r = run_command(kExe + " export " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(pc2) + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  runtime::PointCache cache = runtime::read_pc2(pc2);
+  ASSERT_EQ(cache.frames.size(), 24u);
+  EXPECT_TRUE(std::filesystem::exists(s.dir / "anim.obj"));
+
+  cli::ClipSourceOptions options;
+  options.decoder.threads = 1;
+  cli::ClipSource source(std::make_shared<const solver::Rig>(solver::load_rig(s.rig)), s.clip, options);
+  ASSERT_EQ(source.frame_count(), 24u);
+  runtime::SourceFrame frame;
+  for (std::size_t i = 0; i < source.frame_count(); ++i) {
+    source.produce(i, frame);
+    ASSERT_EQ(frame.positions.size(), cache.frames[i].size());
+    for (std::size_t v = 0; v < frame.positions.size(); ++v)
+      ASSERT_EQ(frame.positions[v], cache.frames[i][v]) << "frame " << i << " vertex " << v;
+    EXPECT_FALSE(source.records()[i].fell_back);
+  }
+  // The character walks: frame 23 is 0.38 s of walking (about 0.46 m) ahead of frame 0.
+  Vec3f c0 = Vec3f::Zero(), c23 = Vec3f::Zero();
+  for (std::size_t v = 0; v < cache.frames[0].size(); ++v) c0 += cache.frames[0][v], c23 += cache.frames[23][v];
+  EXPECT_GT((c23 - c0).norm() / float(cache.frames[0].size()), 0.3f);
+}
+
+TEST(Playback, RenderWritesAVideoOfTheClip) {
+  const Scene& s = scene();
+  auto mp4 = s.dir / "walk.mp4";
+  auto r = run_command(kExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(mp4) +
+                       " --size 320x240 --frames 4:16");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto probe = run_command("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                           "stream=width,height,nb_read_frames -of csv=p=0 " + quote(mp4));
+  ASSERT_EQ(probe.exit_code, 0) << probe.err;
+  EXPECT_EQ(probe.out, "320,240,12\n");
+}
+
+TEST(Playback, BadInputsFailCleanlyAndKeepOutput) {
+  const Scene& s = scene();
+  auto out = s.dir / "keep.mp4";
+  { std::ofstream(out) << "old"; }
+  EXPECT_EQ(run_command(kExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(out) + " --frames 9:3").exit_code, 2);
+  EXPECT_EQ(run_command(kExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(out) + " --size 33x20").exit_code, 2);
+  auto bad_rig = s.dir / "bad.rig";
+  { std::ofstream(bad_rig) << "not a rig"; }
+  auto r = run_command(kExe + " render " + quote(bad_rig) + " " + quote(s.clip) + " -o " + quote(out));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.rig"), std::string::npos) << r.err;
+  EXPECT_EQ(test::read_text(out), "old");
+  EXPECT_EQ(run_command(kExe + " export " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(s.dir / "x.txt")).exit_code, 2);
+}
+
+TEST(Playback, DemoRendersHeadless) {
+  auto dir = scene().dir / "demo";
+  auto r = run_command("env -u DISPLAY " + kExe + " demo --video --vertices 5000 --seconds 0.25 --size 160x120 -o " + quote(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto probe = run_command("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                           "stream=width,height,nb_read_frames -of csv=p=0 " + quote(dir / "demo.mp4"));
+  EXPECT_EQ(probe.out, "160,120,15\n");
+  for (const char* f : {"humanoid.glb", "humanoid.markers.json", "walk.c3d", "humanoid.rig"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+}  // namespace
+}  // namespace boneless
