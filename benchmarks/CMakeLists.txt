@@ -19,3 +19,8 @@ foreach(module mocap_io solver runtime prep)
     boneless_benchmark(${module} boneless::${module} boneless::core)
   endif()
 endforeach()
+
+# CGAL ARAP comparison (benchmark-only dependency; skips itself when CGAL is missing).
+if(TARGET boneless_solver AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/arap.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/arap.cmake)
+endif()

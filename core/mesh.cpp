@@ -59,6 +59,8 @@ void validate_mesh(const Mesh& mesh, const std::string& file) {
         throw InputError(file, "", "triangle " + std::to_string(f) + " uses vertex " + std::to_string(v) +
                                        " but the mesh has " + std::to_string(n) + " vertices");
     }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      throw InputError(file, "", "triangle " + std::to_string(f) + " repeats a vertex");
   }
   if (!mesh.normals.empty() && mesh.normals.size() != n)
     throw InputError(file, "", "normal count " + std::to_string(mesh.normals.size()) + " differs from vertex count " +

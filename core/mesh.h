@@ -58,10 +58,13 @@ struct WeldMap {
 
 struct WeldedMesh {
   std::vector<Vec3f> positions;  // one per welded vertex
-  std::vector<Tri> triangles;    // same order as the file's triangles, welded indices
+  std::vector<Tri> triangles;    // the file's triangles in order, welded indices, collapsed ones dropped
   WeldMap map;
 };
 
+// Note: welding also merges vertices the file keeps apart on purpose (a pinched scan, a
+// teapot's lid seam), so topology that must match the file's own indexing (MANIFEST counts)
+// is computed on the file's vertices (MeshFileStats::file_vertex_of), not the welded ones.
 // Merges vertices whose positions are bit-identical (what exporters write at seams), or
 // within `tolerance` (absolute) when tolerance > 0. Deterministic: welded vertex k is the
 // k-th distinct position in file order. Triangles that collapse (two corners welded together)

@@ -89,6 +89,9 @@ TEST(Mesh, ValidateRejectsBadIndicesAndNaN) {
   Mesh nan = m;
   nan.positions[2].x() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(validate_mesh(nan, "nan.obj"), InputError);
+  Mesh repeated = m;
+  repeated.triangles[0][2] = repeated.triangles[0][0];
+  EXPECT_THROW(validate_mesh(repeated, "rep.obj"), InputError);
   Mesh uv = m;
   uv.uvs.resize(3);
   EXPECT_THROW(validate_mesh(uv, "uv.obj"), InputError);
