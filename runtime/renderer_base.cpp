@@ -418,7 +418,7 @@ void RendererBase::fill_uniforms(FrameUniforms& u, std::span<const Vec3f> positi
   }();
   if (!ground_y_) ground_y_ = box.min.y();
   if (ground_half_extent_ <= 0) {
-    ground_half_extent_ = std::max(2.5f * box.diagonal(), 1e-3f);
+    ground_half_extent_ = std::max(1.5f * box.diagonal(), 1e-3f);
     shadow_falloff_ = std::max(0.12f * box.diagonal(), 1e-4f);
   }
   const float aspect = static_cast<float>(extent_.width) / static_cast<float>(std::max(extent_.height, 1u));

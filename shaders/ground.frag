@@ -16,9 +16,13 @@ float cell(ivec2 c) {
 void main() {
   vec3 albedo = frame.ground_color.rgb;
   vec2 g = (in_world.xz - frame.shadow_grid.xy) / frame.shadow_grid.z - 0.5;
-  ivec2 g0 = ivec2(floor(g));
-  vec2 f = g - vec2(g0);
-  float occ = mix(mix(cell(g0), cell(g0 + ivec2(1, 0)), f.x), mix(cell(g0 + ivec2(0, 1)), cell(g0 + ivec2(1, 1)), f.x), f.y);
+  float occ = 0.0;
+  // Most of the ground lies outside the small grid under the mesh: skip the lookups there.
+  if (frame.shadow_grid.w > 0.0 && all(greaterThan(g, vec2(-1.0))) && all(lessThan(g, vec2(float(kShadowGrid))))) {
+    ivec2 g0 = ivec2(floor(g));
+    vec2 f = g - vec2(g0);
+    occ = mix(mix(cell(g0), cell(g0 + ivec2(1, 0)), f.x), mix(cell(g0 + ivec2(0, 1)), cell(g0 + ivec2(1, 1)), f.x), f.y);
+  }
   vec2 line = abs(fract(in_world.xz / (frame.ground.y * 0.125) + 0.5) - 0.5);
   float grid = smoothstep(0.0, 0.02, min(line.x, line.y));
   albedo *= mix(0.85, 1.0, grid);
