@@ -1,6 +1,7 @@
 // `boneless inspect FILE [--json] [--frames A:B]`: what is in a mesh or mocap file.
 // Meshes: counts, bounding box, topology of the welded connectivity (the geometry the solver
 // sees); glTF also skins, joints and animations. C3D/BVH go to inspect_mocap.cpp.
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,7 @@
 
 #include "cli/command.h"
 #include "core/error.h"
+#include "core/gltf_io.h"
 #include "core/halfedge.h"
 #include "core/mesh.h"
 #include "core/mesh_io.h"
@@ -26,6 +28,31 @@ struct InspectOptions {
 };
 
 nlohmann::json vec_json(const Vec3f& v) { return {v.x(), v.y(), v.z()}; }
+
+bool is_gltf(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".gltf" || ext == ".glb";
+}
+
+// Skins, joints and animations: what later stages (accuracy ground truth) read from glTF.
+void add_gltf_summary(const GltfAsset& asset, nlohmann::json& j) {
+  j["skins"] = nlohmann::json::array();
+  std::size_t joints = 0;
+  for (const GltfSkin& skin : asset.skins) {
+    nlohmann::json names = nlohmann::json::array();
+    for (int n : skin.joints) names.push_back(n >= 0 && n < int(asset.nodes.size()) ? asset.nodes[n].name : "");
+    j["skins"].push_back({{"name", skin.name}, {"joints", names}});
+    joints += skin.joints.size();
+  }
+  j["joint_count"] = joints;
+  j["skinned_vertices"] = asset.joints.size();
+  j["animations"] = nlohmann::json::array();
+  for (const GltfAnimation& a : asset.animations)
+    j["animations"].push_back({{"name", a.name}, {"channels", a.channels.size()}, {"duration", a.duration()}});
+  j["nodes"] = asset.nodes.size();
+  j["warnings"] = asset.warnings;
+}
 
 nlohmann::json mesh_summary(const std::filesystem::path& path) {
   Mesh mesh = read_mesh(path);
@@ -61,6 +88,7 @@ nlohmann::json mesh_summary(const std::filesystem::path& path) {
   j["unreferenced_vertices"] = r.unreferenced_vertices;
   j["euler_characteristic"] = r.euler_characteristic;
   j["genus"] = r.genus ? nlohmann::json(*r.genus) : nlohmann::json(nullptr);
+  if (is_gltf(path)) add_gltf_summary(read_gltf(path), j);
   return j;
 }
 

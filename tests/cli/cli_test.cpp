@@ -42,6 +42,24 @@ TEST(Cli, GenerateThenInspectHumanoid) {
   EXPECT_NE(human.out.find("genus 0"), std::string::npos) << human.out;
 }
 
+TEST(Cli, InspectGltfListsSkinsJointsAnimations) {
+  BONELESS_REQUIRE_DATA("gltf/Fox.glb");
+  auto r = run_command(kExe + " inspect --json " + quote(test::data_file("gltf/Fox.glb")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  // MANIFEST: 1728 vertices at 290 distinct positions, 24 joints, animations Survey/Walk/Run.
+  EXPECT_EQ(j["vertices"].get<int>(), 1728);
+  EXPECT_EQ(j["welded_vertices"].get<int>(), 290);
+  ASSERT_EQ(j["skins"].size(), 1u);
+  EXPECT_EQ(j["joint_count"].get<int>(), 24);
+  ASSERT_EQ(j["animations"].size(), 3u);
+  EXPECT_EQ(j["animations"][0]["name"], "Survey");
+  EXPECT_EQ(j["animations"][2]["name"], "Run");
+  EXPECT_GT(j["animations"][1]["duration"].get<double>(), 0.0);
+  auto human = run_command(kExe + " inspect " + quote(test::data_file("gltf/Fox.glb")));
+  EXPECT_NE(human.out.find("skins 1, joints 24, animations 3"), std::string::npos) << human.out;
+}
+
 TEST(Cli, BadFileIsOneLineAndExitTwo) {
   auto dir = temp_dir();
   auto bad = dir / "broken.off";
