@@ -3,13 +3,19 @@
 // reads with the expected size and frame count, and `demo` runs headless.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
 #include "cli/clip_source.h"
 #include "core/humanoid.h"
+#include "core/marker_map.h"
+#include "core/mesh_io.h"
 #include "core/shapes.h"
 #include "mocap_io/c3d_writer.h"
 #include "runtime/point_cache.h"
 #include "solver/rig_file.h"
 #include "support/run_command.h"
+#include "support/test_data.h"
 
 namespace boneless {
 namespace {
@@ -20,7 +26,8 @@ using test::run_command;
 const std::string kExe = BONELESS_EXE;
 
 struct Scene {
-  std::filesystem::path dir, rig, clip;
+  std::filesystem::path dir, mesh, rig, clip;
+  Mesh humanoid;
 };
 
 // A 5K humanoid rig and 24 frames of its walk at 60 Hz (mm), built once.
@@ -31,7 +38,10 @@ const Scene& scene() {
     std::filesystem::create_directories(s.dir);
     s.rig = s.dir / "h.rig";
     s.clip = s.dir / "walk.c3d";
+    s.mesh = s.dir / "h.ply";
     Mesh mesh = make_humanoid(5000);
+    write_mesh(mesh, s.mesh);
+    s.humanoid = mesh;
     std::vector<solver::MarkerBinding> bindings;
     for (auto& [name, v] : humanoid_landmarks(mesh)) bindings.push_back({name, v});
     solver::save_rig(solver::bake_rig(mesh, bindings, {}), s.rig);
@@ -101,6 +111,62 @@ TEST(Playback, BadInputsFailCleanlyAndKeepOutput) {
   EXPECT_NE(r.err.find("bad.rig"), std::string::npos) << r.err;
   EXPECT_EQ(test::read_text(out), "old");
   EXPECT_EQ(run_command(kExe + " export " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(s.dir / "x.txt")).exit_code, 2);
+}
+
+// `map` finds the marker vertices from the clip alone: a capture of the subject standing in the
+// mesh's pose, Z up, in millimetres, turned and moved in the capture volume.
+TEST(Playback, MapRecoversTheLandmarksFromTheClip) {
+  const Scene& s = scene();
+  auto clip = s.dir / "standing.c3d";
+  mocap::C3dWriteSpec spec;
+  for (const auto& m : humanoid_landmark_points()) spec.labels.push_back(m.name);
+  const Eigen::Matrix3f turn = (Eigen::AngleAxisf(0.7f, Vec3f::UnitZ()) * Eigen::AngleAxisf(1.5707963f, Vec3f::UnitX())).toRotationMatrix();
+  mocap::write_c3d(clip, spec, 3, [&](std::int64_t, mocap::C3dFrame& f) {
+    const auto& marks = humanoid_landmark_points();
+    f.xyz.resize(marks.size());
+    f.valid.assign(marks.size(), 1);
+    for (std::size_t i = 0; i < marks.size(); ++i) f.xyz[i] = (turn * marks[i].rest + Vec3f(1.2f, -0.4f, 0.0f)) * 1000.0f;
+  });
+  auto map_path = s.dir / "found.markers.json";
+  auto r = run_command(kExe + " map " + quote(s.mesh) + " " + quote(clip) + " -o " + quote(map_path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  MarkerMap found = read_marker_map(map_path, s.humanoid.vertex_count());
+  auto truth = humanoid_landmarks(s.humanoid);
+  ASSERT_EQ(found.markers.size(), truth.size());
+  for (const auto& [name, vertex] : truth) {
+    auto it = std::find_if(found.markers.begin(), found.markers.end(), [&](const auto& m) { return m.name == name; });
+    ASSERT_NE(it, found.markers.end()) << name;
+    // 1.8 m figure: within 4 cm of the vertex the marker was generated on (the markers float
+    // up to 5 cm off the skin, so ICP against the surface settles a little off the truth).
+    EXPECT_LT((s.humanoid.positions[it->vertex] - s.humanoid.positions[vertex]).norm(), 0.04f) << name;
+  }
+}
+
+TEST(Playback, MarkersSuggestIsDeterministicAndSpread) {
+  const Scene& s = scene();
+  auto a = s.dir / "a.json", b = s.dir / "b.json";
+  ASSERT_EQ(run_command(kExe + " markers suggest " + quote(s.mesh) + " --count 25 -o " + quote(a)).exit_code, 0);
+  ASSERT_EQ(run_command(kExe + " markers suggest " + quote(s.mesh) + " --count 25 -o " + quote(b)).exit_code, 0);
+  EXPECT_EQ(test::read_text(a), test::read_text(b));
+  MarkerMap m = read_marker_map(a, s.humanoid.vertex_count());
+  ASSERT_EQ(m.markers.size(), 25u);
+  float closest = 1e9f;
+  for (std::size_t i = 0; i < m.markers.size(); ++i)
+    for (std::size_t j = i + 1; j < m.markers.size(); ++j)
+      closest = std::min(closest, (s.humanoid.positions[m.markers[i].vertex] - s.humanoid.positions[m.markers[j].vertex]).norm());
+  EXPECT_GT(closest, 0.03f);  // no two suggestions bunched together on a 1.8 m figure
+}
+
+TEST(Playback, AccuracyReportsBothMethods) {
+  BONELESS_REQUIRE_DATA("gltf/RiggedSimple.glb");
+  auto r = run_command(kExe + " accuracy " + quote(test::data_file("gltf/RiggedSimple.glb")) + " --markers 20 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* method : {"boneless", "laplacian"}) {
+    ASSERT_TRUE(j.contains(method)) << method;
+    EXPECT_GE(j[method]["max_error_pct"].get<double>(), j[method]["mean_error_pct"].get<double>());
+    EXPECT_GE(j[method]["mean_error_pct"].get<double>(), 0.0);
+  }
 }
 
 TEST(Playback, DemoRendersHeadless) {
