@@ -24,6 +24,9 @@ using test::quote;
 using test::run_command;
 
 const std::string kExe = BONELESS_EXE;
+// Commands that start Vulkan: under ASan, lavapipe's 112 bytes "leaked" after vkDestroyInstance
+// (the driver is unloaded, so no suppression can match: ENVIRONMENT.md) would fail the run.
+const std::string kVulkanExe = "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 " + kExe;
 
 struct Scene {
   std::filesystem::path dir, mesh, rig, clip;
@@ -89,7 +92,7 @@ TEST(Playback, ExportedPointCacheIsWhatTheDecoderProduces) {
 TEST(Playback, RenderWritesAVideoOfTheClip) {
   const Scene& s = scene();
   auto mp4 = s.dir / "walk.mp4";
-  auto r = run_command(kExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(mp4) +
+  auto r = run_command(kVulkanExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(mp4) +
                        " --size 320x240 --frames 4:16");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto probe = run_command("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
@@ -171,7 +174,7 @@ TEST(Playback, AccuracyReportsBothMethods) {
 
 TEST(Playback, DemoRendersHeadless) {
   auto dir = scene().dir / "demo";
-  auto r = run_command("env -u DISPLAY " + kExe + " demo --video --vertices 5000 --seconds 0.25 --size 160x120 -o " + quote(dir));
+  auto r = run_command("env -u DISPLAY " + kVulkanExe + " demo --video --vertices 5000 --seconds 0.25 --size 160x120 -o " + quote(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto probe = run_command("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                            "stream=width,height,nb_read_frames -of csv=p=0 " + quote(dir / "demo.mp4"));
