@@ -316,9 +316,7 @@ void merge_mesh(const Reader& r, GltfAsset& asset) {
     if (mesh.base_color_texture.empty()) mesh.base_color_texture = texture_reference(m, p.material);
   }
   sink.finish();
-  asset.stats.file_vertices = mesh.positions.size();
-  asset.stats.file_vertex_of.resize(mesh.positions.size());
-  for (std::size_t i = 0; i < mesh.positions.size(); ++i) asset.stats.file_vertex_of[i] = std::uint32_t(i);
+  asset.stats.set_identity_vertex_map(mesh.positions.size());
   if (asset.stats.degenerate_faces)
     asset.warnings.push_back(std::to_string(asset.stats.degenerate_faces) + " triangles with a repeated vertex dropped");
 }

@@ -29,6 +29,13 @@ struct MeshFileStats {
   // Human-readable notes ("12 faces with a repeated vertex dropped", "material file
   // 'x.mtl' not found"). Never errors: those throw.
   std::vector<std::string> warnings;
+
+  // For formats whose Mesh vertices are the file's records one to one (PLY, OFF, glTF).
+  void set_identity_vertex_map(std::size_t vertex_count) {
+    file_vertices = vertex_count;
+    file_vertex_of.resize(vertex_count);
+    for (std::size_t i = 0; i < vertex_count; ++i) file_vertex_of[i] = std::uint32_t(i);
+  }
 };
 
 }  // namespace boneless

@@ -167,9 +167,7 @@ Mesh parse_off(std::string_view bytes, const std::string& name, MeshFileStats* s
     if (second == "BINARY") {
       c.next_line();
       Mesh mesh = parse_binary(bytes, name, c.offset(), h, stats);
-      stats.file_vertices = mesh.positions.size();
-      stats.file_vertex_of.resize(mesh.positions.size());
-      for (std::size_t i = 0; i < mesh.positions.size(); ++i) stats.file_vertex_of[i] = std::uint32_t(i);
+      stats.set_identity_vertex_map(mesh.positions.size());
       validate_mesh(mesh, name);
       if (stats_out) *stats_out = std::move(stats);
       return mesh;
@@ -243,9 +241,7 @@ Mesh parse_off(std::string_view bytes, const std::string& name, MeshFileStats* s
   if (c.skip_to_token()) stats.warnings.push_back("text after the last face (" + at_line(c.line()) + ") ignored");
   if (stats.degenerate_faces)
     stats.warnings.push_back(std::to_string(stats.degenerate_faces) + " faces with a repeated vertex dropped");
-  stats.file_vertices = std::size_t(nv);
-  stats.file_vertex_of.resize(std::size_t(nv));
-  for (std::size_t i = 0; i < std::size_t(nv); ++i) stats.file_vertex_of[i] = std::uint32_t(i);
+  stats.set_identity_vertex_map(std::size_t(nv));
   validate_mesh(mesh, name);
   if (stats_out) *stats_out = std::move(stats);
   return mesh;

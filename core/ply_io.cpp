@@ -360,9 +360,7 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, MeshFileStats* s
   }
   if (stats.degenerate_faces)
     stats.warnings.push_back(std::to_string(stats.degenerate_faces) + " faces with a repeated vertex dropped");
-  stats.file_vertices = mesh.positions.size();
-  stats.file_vertex_of.resize(mesh.positions.size());
-  for (std::size_t i = 0; i < mesh.positions.size(); ++i) stats.file_vertex_of[i] = std::uint32_t(i);
+  stats.set_identity_vertex_map(mesh.positions.size());
   validate_mesh(mesh, name);
   if (stats_out) *stats_out = std::move(stats);
   return mesh;
