@@ -43,9 +43,13 @@ void decode_frames(benchmark::State& state, bool invalid) {
   if (invalid)
     for (std::size_t k = 0; k < valid.size(); k += 5) valid[k] = 0;
   std::size_t f = 0;
-  double iters = 0, g_opt = 0, fell = 0;
+  double iters = 0, g_opt = 0, fell = 0, ms_place = 0, ms_coarse = 0, ms_opt = 0, ms_fine = 0;
   for (auto _ : state) {
     const FrameReport& r = dec.decode(frames[f % frames.size()], valid);
+    ms_place += r.ms_place;
+    ms_coarse += r.ms_coarse;
+    ms_opt += r.ms_optimise;
+    ms_fine += r.ms_fine;
     iters += r.iterations;
     g_opt += r.energy_opt;
     fell += r.fell_back;
@@ -56,6 +60,11 @@ void decode_frames(benchmark::State& state, bool invalid) {
   state.counters["G_opt"] = benchmark::Counter(g_opt, benchmark::Counter::kAvgIterations);
   state.counters["fell_back"] = fell;
   state.counters["opt_vertices"] = double(b.rig->hierarchy.opt.size());
+  // Per-stage milliseconds from the frame report (place, coarse levels, Gauss-Newton, fine).
+  state.counters["ms_place"] = benchmark::Counter(ms_place, benchmark::Counter::kAvgIterations);
+  state.counters["ms_coarse"] = benchmark::Counter(ms_coarse, benchmark::Counter::kAvgIterations);
+  state.counters["ms_opt"] = benchmark::Counter(ms_opt, benchmark::Counter::kAvgIterations);
+  state.counters["ms_fine"] = benchmark::Counter(ms_fine, benchmark::Counter::kAvgIterations);
 }
 
 void BM_Decode(benchmark::State& state) { decode_frames(state, false); }

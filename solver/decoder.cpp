@@ -242,6 +242,7 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
       }
     }
     GaussNewtonOptions gopt = settings_.gauss_newton;
+    gopt.initial_energy = g_start;
     gopt.absolute_tolerance = std::max(gopt.absolute_tolerance, 1e-14 / norm);
     const GaussNewtonStats stats = gn_->solve(x_, fixed_, gopt, pool_.get());
     report_.energy_opt_initial = stats.initial_energy * norm;

@@ -139,10 +139,39 @@ VertexEncoding encode_vertex(const Vec3d& vertex, std::span<const Vec3d> ring, b
 namespace {
 
 // Shared implementation; Get returns the ring position k, Jac (may be null) receives dF/dq_k.
+// Interior decode without the Jacobian, in one pass over the ring (the per-frame hot path).
+// Coordinates are taken relative to q_0, which keeps the precision of the mean-relative form:
+// the area vector of a closed polygon does not depend on the origin, and
+// u = sum w_k (q_k - l) = sum w_k d_k - s (l - q_0) with d_k = q_k - q_0.
+template <class Get>
+Vec3d decode_interior_fast(const float* weights, double h, std::uint32_t m, Get&& q) {
+  const Vec3d o = q(0);
+  Vec3d sum_d = Vec3d::Zero(), sum_wd = Vec3d::Zero(), c = Vec3d::Zero();
+  double s = double(weights[0]);
+  Vec3d prev = Vec3d::Zero();  // d_0
+  for (std::uint32_t k = 1; k < m; ++k) {
+    const Vec3d d = q(k) - o;
+    const double w = double(weights[k]);
+    sum_d += d;
+    sum_wd += w * d;
+    s += w;
+    c += prev.cross(d);
+    prev = d;
+  }
+  // The closing term d_{m-1} x d_0 vanishes (d_0 = 0).
+  const Vec3d lo = sum_d * (1.0 / double(m));  // l - q_0
+  const Vec3d u = sum_wd - s * lo;
+  const double cn = c.norm();
+  if (!usable_norm(cn)) return o + lo + u;
+  const Vec3d n = c / cn;
+  return o + lo + u + (h - u.dot(n)) * n;
+}
+
 template <class Get>
 Vec3d decode_impl(EncodingKind kind, const float* weights, const Vec3f& coef, std::uint32_t m, Get&& q,
                   Mat3d* jac) {
   if (m == 0) return Vec3d::Zero();
+  if (!jac && kind == EncodingKind::kInterior && m >= 3) return decode_interior_fast(weights, double(coef.x()), m, q);
   Vec3d l = Vec3d::Zero();
   for (std::uint32_t k = 0; k < m; ++k) l += q(k);
   const double inv_m = 1.0 / double(m);
@@ -233,6 +262,57 @@ Vec3d decode_vertex_jacobian_indexed(EncodingKind kind, const float* weights, co
                                      Mat3d* jac) {
   return decode_impl(kind, weights, coef, m, [&](std::uint32_t k) -> const Vec3d& { return positions[ring[k]]; },
                      jac);
+}
+
+Vec3d residual_and_ring_gradient_indexed(EncodingKind kind, const float* weights, const Vec3f& coef,
+                                         const std::uint32_t* ring, std::uint32_t m, const Vec3d* positions,
+                                         const Vec3d& x, Vec3d* grad) {
+  auto q = [&](std::uint32_t k) -> const Vec3d& { return positions[ring[k]]; };
+  if (kind != EncodingKind::kInterior || m < 3) {
+    // Boundary and degenerate rings are rare: form the Jacobians.
+    Mat3d local[64];
+    std::vector<Mat3d> big;
+    Mat3d* jac = local;
+    if (m > 64) {
+      big.resize(m);
+      jac = big.data();
+    }
+    const Vec3d r = x - decode_impl(kind, weights, coef, m, q, jac);
+    for (std::uint32_t k = 0; k < m; ++k) grad[k] = -(jac[k].transpose() * r);
+    return r;
+  }
+  // Interior: dF/dq_k = (1/m + a_k) I - a_k n n^T + g dn_k with a_k = w_k - s/m,
+  // g = beta I - n u^T and dn_k = P skew(e_k) / |c|, P = I - n n^T, e_k = q_{k-1} - q_{k+1}
+  // (see decode_impl). Hence (dF/dq_k)^T r = (1/m + a_k) r - a_k (n.r) n - e_k x z with
+  // z = P (beta r - u (n.r)) / |c|, one vector per vertex.
+  Vec3d l = Vec3d::Zero();
+  for (std::uint32_t k = 0; k < m; ++k) l += q(k);
+  const double inv_m = 1.0 / double(m);
+  l *= inv_m;
+  const Vec3d c = area_vector(m, l, q);
+  const double cn = c.norm();
+  const bool has_n = usable_norm(cn);
+  const Vec3d n = has_n ? Vec3d(c / cn) : Vec3d::Zero();
+  Vec3d u = Vec3d::Zero();
+  double s = 0.0;
+  for (std::uint32_t k = 0; k < m; ++k) {
+    u += double(weights[k]) * (q(k) - l);
+    s += double(weights[k]);
+  }
+  const double beta = double(coef.x()) - u.dot(n);
+  const Vec3d r = x - (l + u + beta * n);
+  const double nr = n.dot(r);
+  Vec3d z = Vec3d::Zero();
+  if (has_n) {
+    const Vec3d v = beta * r - nr * u;
+    z = (v - n.dot(v) * n) / cn;
+  }
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const double a = double(weights[k]) - s * inv_m;
+    const Vec3d e = q((k + m - 1) % m) - q((k + 1) % m);
+    grad[k] = -((inv_m + a) * r - (a * nr) * n - e.cross(z));
+  }
+  return r;
 }
 
 double encoding_sensitivity(EncodingKind kind, std::span<const float> weights, const Vec3f& coef,

@@ -68,6 +68,14 @@ Vec3d decode_vertex_jacobian_indexed(EncodingKind kind, const float* weights, co
                                      const std::uint32_t* ring, std::uint32_t m, const Vec3d* positions,
                                      Mat3d* jac);
 
+// The residual r = x - F(V) and the gradient of 1/2 ||r||^2 with respect to each ring vertex,
+// grad[j] = -(dF/dq_j)^T r, without forming the 3x3 Jacobians (interior rings use the closed
+// form of J^T r; boundary rings form them). `grad` has m entries. Used by the fixed-Hessian
+// Gauss-Newton step, which needs J^T r and never J itself.
+Vec3d residual_and_ring_gradient_indexed(EncodingKind kind, const float* weights, const Vec3f& coef,
+                                         const std::uint32_t* ring, std::uint32_t m, const Vec3d* positions,
+                                         const Vec3d& x, Vec3d* grad);
+
 // How much the decoded position moves per unit of ring motion: sum_j ||dF/dq_j||_F / sqrt(3),
 // about 1 for a well-shaped ring (the weights alone), large when the vertex sits high above a
 // small or thin ring. The bake keeps such vertices for a later level (or the base), so the

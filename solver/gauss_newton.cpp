@@ -16,7 +16,9 @@
 namespace boneless::solver {
 namespace {
 
-constexpr std::size_t kChunk = 1024;
+// Small chunks: the optimisation level has a few thousand vertices, and two threads need several
+// chunks each to balance.
+constexpr std::size_t kChunk = 256;
 
 void run_chunks(ThreadPool* pool, std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn) {
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -90,14 +92,21 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   Eigen::SparseMatrix<double> id(n_, n_);
   id.setFromTriplets(diag.begin(), diag.end());
   k += id;
-  llt_.compute(k);
-  BONELESS_ASSERT(llt_.info() == Eigen::Success, "fixed Hessian factorisation failed");
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(k);
+  BONELESS_ASSERT(llt.info() == Eigen::Success, "fixed Hessian factorisation failed");
+  // Keep the factor as plain arrays: the per-step solve runs x, y and z together (one pass over
+  // L instead of three), which halves its cost.
+  const Eigen::SparseMatrix<double> factor = llt.matrixL();
+  l_outer_.assign(factor.outerIndexPtr(), factor.outerIndexPtr() + n_ + 1);
+  l_inner_.assign(factor.innerIndexPtr(), factor.innerIndexPtr() + factor.nonZeros());
+  l_value_.assign(factor.valuePtr(), factor.valuePtr() + factor.nonZeros());
+  perm_.assign(llt.permutationP().indices().data(), llt.permutationP().indices().data() + n_);
   const std::size_t nm = marker_local_.size();
   kinv_e_.resize(n_, nm);
   for (std::size_t j = 0; j < nm; ++j) {
     Eigen::VectorXd e = Eigen::VectorXd::Zero(n_);
     e[marker_local_[j]] = 1.0;
-    kinv_e_.col(j) = llt_.solve(e);
+    kinv_e_.col(j) = llt.solve(e);
   }
   schur_.resize(nm, nm);
   for (std::size_t i = 0; i < nm; ++i)
@@ -108,8 +117,9 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   trial_.resize(n_);
   residual_.resize(n_);
   slot_grad_.resize(ring_local_.size());
-  grad_.resize(n_, 3);
-  dir_.resize(n_, 3);
+  grad_.resize(n_);
+  dir_.resize(n_);
+  perm_work_.resize(n_);
   free_.assign(n_, 1);
 }
 
@@ -175,6 +185,14 @@ double GaussNewtonSolver::residuals_and_gradient(ThreadPool* pool) {
           for (std::uint32_t s = 0; s < m; ++s) jac_[o + s].setZero();
         continue;
       }
+      if (!exact) {
+        const Vec3d r = residual_and_ring_gradient_indexed(terms_.kinds[t], terms_.weights.data() + o,
+                                                           terms_.coef[t], ring_local_.data() + o, m, x_.data(),
+                                                           x_[t], slot_grad_.data() + o);
+        residual_[t] = r;
+        sum += 0.5 * r.squaredNorm();
+        continue;
+      }
       Mat3d* jac = local_jac;
       if (m > 64) {
         big.resize(m);
@@ -186,8 +204,7 @@ double GaussNewtonSolver::residuals_and_gradient(ThreadPool* pool) {
       residual_[t] = r;
       sum += 0.5 * r.squaredNorm();
       for (std::uint32_t s = 0; s < m; ++s) slot_grad_[o + s] = -(jac[s].transpose() * r);
-      if (exact)
-        for (std::uint32_t s = 0; s < m; ++s) jac_[o + s] = jac[s];
+      for (std::uint32_t s = 0; s < m; ++s) jac_[o + s] = jac[s];
     }
     partial[b / kChunk] = sum;
   });
@@ -198,31 +215,55 @@ double GaussNewtonSolver::residuals_and_gradient(ThreadPool* pool) {
         g = residual_[k];
         for (std::uint32_t i = tr_offsets_[k]; i < tr_offsets_[k + 1]; ++i) g += slot_grad_[tr_slots_[i]];
       }
-      grad_.row(k) = g.transpose();
+      grad_[k] = g;
     }
   });
   return std::accumulate(partial.begin(), partial.end(), 0.0);
 }
 
+void GaussNewtonSolver::solve_fixed_hessian(const std::vector<Vec3d>& b, std::vector<Vec3d>& x) {
+  // K = P^T L L^T P: y = P b, L w = y, L^T y' = w, x = P^T y'. L is column-major, diagonal first.
+  std::vector<Vec3d>& y = perm_work_;
+  for (std::size_t i = 0; i < n_; ++i) y[perm_[i]] = b[i];
+  const int* outer = l_outer_.data();
+  const int* inner = l_inner_.data();
+  const double* val = l_value_.data();
+  for (std::size_t j = 0; j < n_; ++j) {
+    const Vec3d yj = y[j] / val[outer[j]];
+    y[j] = yj;
+    for (int p = outer[j] + 1; p < outer[j + 1]; ++p) y[inner[p]] -= val[p] * yj;
+  }
+  for (std::size_t j = n_; j-- > 0;) {
+    Vec3d sum = y[j];
+    for (int p = outer[j] + 1; p < outer[j + 1]; ++p) sum -= val[p] * y[inner[p]];
+    y[j] = sum / val[outer[j]];
+  }
+  for (std::size_t i = 0; i < n_; ++i) x[i] = y[perm_[i]];
+}
+
 bool GaussNewtonSolver::fixed_step(ThreadPool* pool) {
-  auto solve_col = [&](std::size_t b, std::size_t e) {
-    for (std::size_t c = b; c < e; ++c) dir_.col(c) = llt_.solve(grad_.col(c));
-  };
-  if (pool)
-    pool->parallel_for(3, 1, solve_col);
-  else
-    solve_col(0, 3);
+  solve_fixed_hessian(grad_, dir_);
   if (!fixed_markers_.empty()) {
     const std::size_t nf = fixed_markers_.size();
     Eigen::MatrixXd y(nf, 3);
-    for (std::size_t i = 0; i < nf; ++i) y.row(i) = dir_.row(marker_local_[fixed_markers_[i]]);
+    for (std::size_t i = 0; i < nf; ++i) y.row(i) = dir_[marker_local_[fixed_markers_[i]]].transpose();
     const Eigen::MatrixXd z = schur_fixed_.solve(y);
-    Eigen::MatrixXd zfull = Eigen::MatrixXd::Zero(marker_local_.size(), 3);
-    for (std::size_t i = 0; i < nf; ++i) zfull.row(fixed_markers_[i]) = z.row(i);
-    dir_.noalias() -= kinv_e_ * zfull;
-    for (std::uint32_t j : fixed_markers_) dir_.row(marker_local_[j]).setZero();
+    std::vector<Vec3d> zv(nf);
+    for (std::size_t i = 0; i < nf; ++i) zv[i] = z.row(i).transpose();
+    // dir -= K^-1 E z, over the fixed markers' columns only.
+    run_chunks(pool, n_, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) {
+        const double* row = kinv_e_.data() + k * kinv_e_.cols();
+        Vec3d d = dir_[k];
+        for (std::size_t i = 0; i < nf; ++i) d -= row[fixed_markers_[i]] * zv[i];
+        dir_[k] = d;
+      }
+    });
+    for (std::uint32_t j : fixed_markers_) dir_[marker_local_[j]].setZero();
   }
-  return dir_.allFinite();
+  for (const Vec3d& d : dir_)
+    if (!d.allFinite()) return false;
+  return true;
 }
 
 bool GaussNewtonSolver::exact_step() {
@@ -254,15 +295,14 @@ bool GaussNewtonSolver::exact_step() {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
   if (ldlt.info() != Eigen::Success) return false;
   Eigen::VectorXd g(3 * n_);
-  for (std::size_t k = 0; k < n_; ++k) g.segment<3>(3 * k) = grad_.row(k).transpose();
+  for (std::size_t k = 0; k < n_; ++k) g.segment<3>(3 * k) = grad_[k];
   const Eigen::VectorXd x = ldlt.solve(g);
+  bool finite = true;
   for (std::size_t k = 0; k < n_; ++k) {
-    if (free_[k])
-      dir_.row(k) = x.segment<3>(3 * k).transpose();
-    else
-      dir_.row(k).setZero();
+    dir_[k] = free_[k] ? Vec3d(x.segment<3>(3 * k)) : Vec3d::Zero();
+    finite &= dir_[k].allFinite();
   }
-  return dir_.allFinite();
+  return finite;
 }
 
 GaussNewtonStats GaussNewtonSolver::solve(std::span<Vec3d> positions, std::span<const std::uint8_t> marker_fixed,
@@ -274,7 +314,7 @@ GaussNewtonStats GaussNewtonSolver::solve(std::span<Vec3d> positions, std::span<
     jac_.resize(ring_local_.size());
   else
     jac_.clear();
-  double g_cur = energy_local(x_, pool);
+  double g_cur = options.initial_energy >= 0.0 ? options.initial_energy : energy_local(x_, pool);
   stats.initial_energy = stats.final_energy = g_cur;
   stats.history.push_back(g_cur);
   if (!std::isfinite(g_cur)) {
@@ -285,24 +325,33 @@ GaussNewtonStats GaussNewtonSolver::solve(std::span<Vec3d> positions, std::span<
     if (g_cur <= options.absolute_tolerance || g_cur == 0.0) break;
     g_cur = residuals_and_gradient(pool);
     const bool ok = options.mode == HessianMode::kExact ? exact_step() : fixed_step(pool);
-    if (!ok || !grad_.allFinite()) {
+    double slope = 0.0;  // -dG/dalpha at alpha = 0
+    for (std::size_t k = 0; k < n_; ++k) slope += grad_[k].dot(dir_[k]);
+    if (!ok || !std::isfinite(slope)) {
       stats.finite = false;
       break;
     }
-    const double slope = (grad_.array() * dir_.array()).sum();  // -dG/dalpha at alpha = 0
     if (!(slope > 0.0)) break;
     double alpha = 1.0;
     bool accepted = false;
     double g_new = g_cur;
     for (int ls = 0; ls < options.max_line_search; ++ls) {
-      for (std::size_t k = 0; k < n_; ++k) trial_[k] = x_[k] - alpha * dir_.row(k).transpose();
+      for (std::size_t k = 0; k < n_; ++k) trial_[k] = x_[k] - alpha * dir_[k];
       g_new = energy_local(trial_, pool);
       ++stats.line_search_steps;
       if (std::isfinite(g_new) && g_new < g_cur && g_new <= g_cur - 1e-4 * alpha * slope) {
         accepted = true;
         break;
       }
-      alpha *= 0.5;
+      // Backtrack to the minimiser of the quadratic through G(0), G'(0) = -slope and G(alpha),
+      // kept within [0.1, 0.5] alpha (Nocedal & Wright, section 3.5): fewer energy evaluations
+      // than plain halving when the fixed Hessian's step overshoots.
+      double next = 0.5 * alpha;
+      if (std::isfinite(g_new)) {
+        const double curvature = g_new - g_cur + slope * alpha;
+        if (curvature > 0.0) next = std::clamp(slope * alpha * alpha / (2.0 * curvature), 0.1 * alpha, 0.5 * alpha);
+      }
+      alpha = next;
     }
     if (!accepted) break;
     x_.swap(trial_);

@@ -15,8 +15,7 @@
 // increases.
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/SparseCholesky>
+#include <Eigen/Dense>
 #include <memory>
 #include <span>
 #include <vector>
@@ -37,6 +36,7 @@ struct GaussNewtonOptions {
   double absolute_tolerance = 0.0;   // stop when G falls below this
   int max_line_search = 12;          // step halvings before giving up
   HessianMode mode = HessianMode::kFixed;
+  double initial_energy = -1.0;  // G at the start positions when the caller has it (< 0: computed)
 };
 
 struct GaussNewtonStats {
@@ -73,6 +73,7 @@ class GaussNewtonSolver {
   double energy_local(const std::vector<Vec3d>& x, ThreadPool* pool);
   double residuals_and_gradient(ThreadPool* pool);
   bool fixed_step(ThreadPool* pool);
+  void solve_fixed_hessian(const std::vector<Vec3d>& b, std::vector<Vec3d>& x);
   bool exact_step();
 
   const EncodedSet& terms_;
@@ -81,8 +82,10 @@ class GaussNewtonSolver {
   std::vector<std::uint32_t> marker_local_;
   std::vector<std::uint8_t> is_marker_;
   std::vector<std::uint32_t> tr_offsets_, tr_slots_;  // ring slots that refer to each local vertex
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt_;
-  Eigen::MatrixXd kinv_e_;  // K^-1 E, one column per marker
+  // The fixed Hessian's Cholesky factor K = P^T L L^T P (L column-major, diagonal first).
+  std::vector<int> l_outer_, l_inner_, perm_;
+  std::vector<double> l_value_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> kinv_e_;  // K^-1 E, one column per marker
   Eigen::MatrixXd schur_;   // E^T K^-1 E
 
   // Per-solve state.
@@ -92,7 +95,7 @@ class GaussNewtonSolver {
   std::vector<std::uint32_t> fixed_markers_;
   std::vector<Vec3d> x_, trial_, residual_, slot_grad_;
   std::vector<Mat3d> jac_;  // exact mode: per ring slot
-  Eigen::MatrixXd grad_, dir_;
+  std::vector<Vec3d> grad_, dir_, perm_work_;
 };
 
 }  // namespace boneless::solver

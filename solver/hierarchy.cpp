@@ -61,6 +61,28 @@ VertexEncoding encode_in(const CollapseMesh& cm, std::uint32_t v, std::span<cons
   return enc;
 }
 
+// The same entries ordered by vertex id. A level's entries are independent, so their order is
+// free; in vertex order (spatially coherent on real meshes) the threads replaying a level write
+// disjoint stretches of memory instead of interleaved cache lines, and read nearby rings.
+EncodedSet sorted_by_vertex(const EncodedSet& set) {
+  std::vector<std::uint32_t> order(set.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return set.vertices[a] < set.vertices[b]; });
+  EncodedSet out;
+  out.vertices.reserve(set.size());
+  out.ring.reserve(set.ring.size());
+  out.weights.reserve(set.weights.size());
+  for (std::uint32_t k : order) {
+    out.vertices.push_back(set.vertices[k]);
+    out.ring.insert(out.ring.end(), set.ring.begin() + set.offsets[k], set.ring.begin() + set.offsets[k + 1]);
+    out.weights.insert(out.weights.end(), set.weights.begin() + set.offsets[k], set.weights.begin() + set.offsets[k + 1]);
+    out.offsets.push_back(static_cast<std::uint32_t>(out.ring.size()));
+    out.coef.push_back(set.coef[k]);
+    out.kinds.push_back(set.kinds[k]);
+  }
+  return out;
+}
+
 void run_chunks(ThreadPool* pool, std::size_t n, std::size_t chunk, const std::function<void(std::size_t, std::size_t)>& fn) {
   const std::size_t chunks = (n + chunk - 1) / chunk;
   auto body = [&](std::size_t b, std::size_t e) {
@@ -192,7 +214,7 @@ Hierarchy build_hierarchy(std::span<const Vec3d> positions, std::span<const Tri>
       for (std::uint32_t w : ring) stamp[w] = level;
     }
     if (removed.size() == 0) break;
-    h.levels.push_back(std::move(removed));
+    h.levels.push_back(sorted_by_vertex(removed));
     if (!snapped && cm.alive_count() <= target_opt) snapshot();
     if (options.progress) options.progress(std::min(1.0, double(n - cm.alive_count()) / double(removable)));
   }

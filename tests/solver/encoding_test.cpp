@@ -132,5 +132,36 @@ TEST(Encoding, JacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(Encoding, RingGradientIsJacobianTransposeTimesResidual) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (bool boundary : {false, true}) {
+    for (int trial = 0; trial < 40; ++trial) {
+      const int m = 3 + trial % 8;
+      RingCase c = random_ring(rng, m, boundary);
+      const VertexEncoding enc = encode_vertex(c.vertex, c.ring, boundary);
+      ASSERT_NE(enc.kind, EncodingKind::kNone);
+      std::vector<Vec3d> q = c.ring;
+      const Mat3d r = random_rotation(rng);
+      for (Vec3d& p : q) p = r * p + Vec3d(u(rng), u(rng), u(rng));
+      const Vec3d x = c.vertex + Vec3d(u(rng), u(rng), u(rng));
+      std::vector<Mat3d> jac(m);
+      const Vec3d f = decode_vertex_jacobian(enc.kind, enc.weights, enc.coef, q, jac);
+      std::vector<std::uint32_t> ids(m);
+      for (int k = 0; k < m; ++k) ids[k] = std::uint32_t(k);
+      std::vector<Vec3d> grad(m);
+      const std::vector<float> w = boundary ? std::vector<float>(m, 0.0f) : enc.weights;
+      const Vec3d res = residual_and_ring_gradient_indexed(enc.kind, w.data(), enc.coef, ids.data(),
+                                                           std::uint32_t(m), q.data(), x, grad.data());
+      EXPECT_LT((res - (x - f)).norm(), 1e-12);
+      for (int k = 0; k < m; ++k) {
+        const Vec3d expected = -(jac[k].transpose() * (x - f));
+        EXPECT_LT((grad[k] - expected).norm(), 1e-10 * (1.0 + expected.norm()))
+            << "boundary=" << boundary << " m=" << m << " k=" << k;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace boneless::solver
