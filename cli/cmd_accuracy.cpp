@@ -26,6 +26,8 @@ struct AccuracyCliOptions {
   unsigned threads = 1;
   bool no_laplacian = false;
   double extremity = 1.0, curvature = 0.5;
+  std::size_t worst = 0;
+  int gn_iterations = -1, relax_sweeps = -1;
   std::string output;
 };
 
@@ -44,6 +46,12 @@ Registration reg{{"accuracy", "vertex error of boneless vs a skinned glTF animat
                     sub.add_flag("--no-laplacian", o->no_laplacian, "skip the Laplacian baseline");
                     sub.add_option("--extremity-weight", o->extremity, "marker suggester bias toward extremities (1)");
                     sub.add_option("--curvature-weight", o->curvature, "marker suggester bias toward curvature (0.5)");
+                    sub.add_option("--worst", o->worst,
+                                   "also report the N vertices with the largest error (body part, nearest marker)");
+                    sub.add_option("--gn-iterations", o->gn_iterations,
+                                   "diagnosis: Gauss-Newton steps per frame (default: the decoder's)");
+                    sub.add_option("--relax-sweeps", o->relax_sweeps,
+                                   "diagnosis: full-resolution relaxation sweeps (default: the decoder's)");
                     sub.add_option("-o,--output", o->output, "also write the JSON here (atomically)");
                     return std::function<int()>([o] {
                       const GltfAsset asset = read_gltf(o->file);
@@ -57,6 +65,9 @@ Registration reg{{"accuracy", "vertex error of boneless vs a skinned glTF animat
                       opt.laplacian = !o->no_laplacian;
                       opt.extremity_weight = o->extremity;
                       opt.curvature_weight = o->curvature;
+                      opt.worst = o->worst;
+                      opt.gn_iterations = o->gn_iterations;
+                      opt.relax_sweeps = o->relax_sweeps;
                       if (!(o->extremity >= 0 && o->curvature >= 0))
                         throw InputError("", "", "suggester weights must be non-negative");
                       const prep::AccuracyReport r = prep::run_accuracy(asset, opt, o->file);

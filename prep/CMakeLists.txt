@@ -6,7 +6,8 @@ add_library(boneless_prep STATIC
   marker_suggest.cpp
   accuracy.cpp
   marker_mapping.cpp
-  preview.cpp)
+  preview.cpp
+  fold_count.cpp)
 add_library(boneless::prep ALIAS boneless_prep)
 target_include_directories(boneless_prep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_prep PUBLIC boneless::core)

@@ -9,12 +9,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "core/error.h"
+#include "prep/fold_count.h"
 #include "prep/gltf_skinning.h"
 #include "prep/marker_suggest.h"
 #include "solver/decoder.h"
@@ -54,16 +56,42 @@ void summarise(MethodSummary& s, const std::vector<FrameAccuracy>& frames, Metho
     s.max_error_pct = std::max(s.max_error_pct, x.max_pct);
     s.worst_frame_mean_pct = std::max(s.worst_frame_mean_pct, x.mean_pct);
     s.max_energy = std::max(s.max_energy, x.energy);
+    s.max_folds = std::max(s.max_folds, x.folds);
+    s.frames_with_folds += x.folds ? 1 : 0;
   }
   s.mean_error_pct = sum / double(frames.size());  // every frame has the same vertex count
   s.mean_energy = esum / double(frames.size());
   s.ms_per_frame = total_ms / double(frames.size());
 }
 
+// Edge-connected parts of the welded mesh (union-find over triangle corners).
+std::vector<std::uint32_t> welded_components(std::size_t n, std::span<const Tri> tris, std::size_t& count) {
+  std::vector<std::uint32_t> parent(n);
+  for (std::size_t i = 0; i < n; ++i) parent[i] = std::uint32_t(i);
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const Tri& t : tris)
+    for (int k = 1; k < 3; ++k) {
+      const std::uint32_t a = find(t[0]), b = find(t[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  std::vector<std::uint32_t> id(n, kInvalidIndex), comp(n);
+  count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t r = find(std::uint32_t(i));
+    if (id[r] == kInvalidIndex) id[r] = std::uint32_t(count++);
+    comp[i] = id[r];
+  }
+  return comp;
+}
+
 nlohmann::json method_json(const MethodSummary& s) {
   return {{"mean_error_pct", s.mean_error_pct}, {"max_error_pct", s.max_error_pct},
           {"worst_frame_mean_pct", s.worst_frame_mean_pct}, {"mean_energy", s.mean_energy},
-          {"max_energy", s.max_energy}, {"ms_per_frame", s.ms_per_frame}};
+          {"max_energy", s.max_energy}, {"ms_per_frame", s.ms_per_frame}, {"max_folds", s.max_folds},
+          {"frames_with_folds", s.frames_with_folds}};
 }
 
 }  // namespace
@@ -133,6 +161,9 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
   solver::DecoderSettings dset;
   dset.threads = std::max(1u, opt.threads);
   dset.full_energy = true;
+  if (opt.gn_iterations >= 0) dset.gauss_newton.max_iterations = opt.gn_iterations;
+  if (opt.gn_iterations > 4) dset.gauss_newton.relative_tolerance = 1e-6;
+  if (opt.relax_sweeps >= 0) dset.relax_sweeps = opt.relax_sweeps;
   solver::Decoder decoder(rig, dset);
 
   const auto [t0, t1] = character.time_range(opt.animation);
@@ -142,6 +173,23 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
   std::vector<std::uint8_t> all_fixed(rep.markers, 1);
   double ms_boneless = 0, ms_laplacian = 0;
   rep.have_laplacian = opt.laplacian;
+  std::vector<Vec3f> welded_rest(rep.welded_vertices), welded_now(rep.welded_vertices);
+  for (std::size_t w = 0; w < welded_rest.size(); ++w) welded_rest[w] = rig->welded_positions[w].cast<float>();
+  const FoldCounter folds(welded_rest, rig->welded_triangles);
+  // Folds of a welded pose that the truth does not have itself (skinning can fold too).
+  auto count_folds = [&](std::span<const Vec3d> x, const std::vector<std::uint32_t>& truth_folds) {
+    for (std::size_t w = 0; w < x.size(); ++w) welded_now[w] = x[w].cast<float>();
+    std::size_t n = 0;
+    for (std::uint32_t f : folds.inverted(welded_now))
+      n += std::binary_search(truth_folds.begin(), truth_folds.end(), f) ? 0 : 1;
+    return n;
+  };
+  // Per welded vertex: largest boneless error, when, and the Laplacian error then (diagnostic).
+  std::vector<double> vmax(rep.welded_vertices, -1.0), vtime(rep.welded_vertices, 0.0),
+      vlap(rep.welded_vertices, 0.0);
+  auto vertex_error = [&](std::span<const Vec3d> x, std::span<const Vec3f> truth, std::size_t w) {
+    return 100.0 * (x[w] - truth[rig->welded_to_file[w]].cast<double>()).norm() / rep.height;
+  };
   for (std::size_t f = 0; f < nframes; ++f) {
     FrameAccuracy fa;
     fa.time = std::min(t1, t0 + double(f) / opt.fps);
@@ -158,6 +206,10 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
 
     for (std::size_t w = 0; w < truth_welded.size(); ++w) truth_welded[w] = truth[rig->welded_to_file[w]].cast<double>();
     fa.truth_energy = decoder.full_energy(truth_welded, all_fixed);
+    std::vector<Vec3f> truth_now(rep.welded_vertices);
+    for (std::size_t w = 0; w < truth_now.size(); ++w) truth_now[w] = truth_welded[w].cast<float>();
+    const std::vector<std::uint32_t> truth_folds = folds.inverted(truth_now);
+    fa.boneless.folds = count_folds(decoder.welded_positions(), truth_folds);
 
     if (opt.laplacian) {
       t = Clock::now();
@@ -165,13 +217,64 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
       ms_laplacian += ms_since(t);
       fa.laplacian = compare(lap, truth, rig->welded_to_file, rep.height);
       fa.laplacian.energy = decoder.full_energy(lap, valid);
+      fa.laplacian.folds = count_folds(lap, truth_folds);
       if (fa.boneless.mean_pct < fa.laplacian.mean_pct) ++rep.frames_boneless_better;
+      if (opt.worst)
+        for (std::size_t w = 0; w < rep.welded_vertices; ++w) {
+          const double e = vertex_error(decoder.welded_positions(), truth, w);
+          if (e > vmax[w]) vmax[w] = e, vtime[w] = fa.time, vlap[w] = vertex_error(lap, truth, w);
+        }
+    } else if (opt.worst) {
+      for (std::size_t w = 0; w < rep.welded_vertices; ++w) {
+        const double e = vertex_error(decoder.welded_positions(), truth, w);
+        if (e > vmax[w]) vmax[w] = e, vtime[w] = fa.time;
+      }
     }
     rep.frames.push_back(fa);
     if (opt.progress) opt.progress(double(f + 1) / double(nframes));
   }
   summarise(rep.boneless, rep.frames, &FrameAccuracy::boneless, ms_boneless);
   if (opt.laplacian) summarise(rep.laplacian, rep.frames, &FrameAccuracy::laplacian, ms_laplacian);
+
+  // Components and which of them carry markers.
+  const std::vector<std::uint32_t> comp =
+      welded_components(rep.welded_vertices, rig->welded_triangles, rep.components);
+  std::vector<std::uint32_t> comp_markers(rep.components, 0);
+  for (std::size_t k = 0; k < rep.markers; ++k)
+    if (valid[k]) ++comp_markers[comp[rig->file_to_welded[rep.marker_vertices[k]]]];
+  for (std::uint32_t c : comp_markers) rep.components_without_markers += c == 0 ? 1 : 0;
+
+  if (opt.worst) {
+    std::vector<std::uint32_t> order(rep.welded_vertices);
+    for (std::size_t w = 0; w < order.size(); ++w) order[w] = std::uint32_t(w);
+    const std::size_t n = std::min(opt.worst, order.size());
+    std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(n), order.end(),
+                      [&](std::uint32_t a, std::uint32_t b) { return vmax[a] > vmax[b] || (vmax[a] == vmax[b] && a < b); });
+    const GltfSkin& skin = asset.skins[std::size_t(character.skin_index())];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t w = order[i];
+      WorstVertex wv;
+      wv.vertex = rig->welded_to_file[w];
+      wv.max_pct = vmax[w];
+      wv.time = vtime[w];
+      wv.laplacian_pct = vlap[w];
+      const auto& wt = character.weights()[wv.vertex];
+      const int big = int(std::max_element(wt.begin(), wt.end()) - wt.begin());
+      const int node = skin.joints[asset.joints[wv.vertex][std::size_t(big)]];
+      wv.joint = asset.nodes[std::size_t(node)].name;
+      if (wv.joint.empty()) wv.joint = "node " + std::to_string(node);
+      wv.height_fraction = double(rest.positions[wv.vertex].y() - box.min.y()) / rep.height;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < rep.markers; ++k) {
+        if (!valid[k]) continue;
+        const double d = double((rest.positions[rep.marker_vertices[k]] - rest.positions[wv.vertex]).norm());
+        if (d < best) best = d, wv.nearest_marker = names[k];
+      }
+      wv.marker_distance_pct = 100.0 * best / rep.height;
+      wv.component_markers = comp_markers[comp[w]];
+      rep.worst.push_back(wv);
+    }
+  }
   return rep;
 }
 
@@ -196,6 +299,17 @@ std::string accuracy_json(const AccuracyReport& r, bool per_frame) {
     j["laplacian"] = method_json(r.laplacian);
     j["frames_boneless_better_than_laplacian"] = r.frames_boneless_better;
   }
+  j["components"] = r.components;
+  j["components_without_markers"] = r.components_without_markers;
+  if (!r.worst.empty()) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const WorstVertex& w : r.worst)
+      arr.push_back({{"vertex", w.vertex}, {"max_pct", w.max_pct}, {"time", w.time}, {"laplacian_pct", w.laplacian_pct},
+                     {"joint", w.joint}, {"height_fraction", w.height_fraction},
+                     {"marker_distance_pct", w.marker_distance_pct}, {"nearest_marker", w.nearest_marker},
+                     {"component_markers", w.component_markers}});
+    j["worst_vertices"] = arr;
+  }
   double truth_max = 0;
   for (const FrameAccuracy& f : r.frames) truth_max = std::max(truth_max, f.truth_energy);
   j["truth_max_energy"] = truth_max;
@@ -204,12 +318,12 @@ std::string accuracy_json(const AccuracyReport& r, bool per_frame) {
     for (const FrameAccuracy& f : r.frames) {
       nlohmann::json x = {{"time", f.time},
                           {"boneless", {{"mean_pct", f.boneless.mean_pct}, {"max_pct", f.boneless.max_pct},
-                                        {"energy", f.boneless.energy}}},
+                                        {"energy", f.boneless.energy}, {"folds", f.boneless.folds}}},
                           {"truth_energy", f.truth_energy},
                           {"fell_back", f.fell_back}};
       if (r.have_laplacian)
         x["laplacian"] = {{"mean_pct", f.laplacian.mean_pct}, {"max_pct", f.laplacian.max_pct},
-                          {"energy", f.laplacian.energy}};
+                          {"energy", f.laplacian.energy}, {"folds", f.laplacian.folds}};
       arr.push_back(x);
     }
     j["per_frame"] = arr;
@@ -226,8 +340,10 @@ std::string accuracy_text(const AccuracyReport& r) {
   o << buf;
   auto line = [&](const char* name, const MethodSummary& s) {
     std::snprintf(buf, sizeof buf,
-                  "  %-9s mean %.3f %%  max %.3f %%  worst frame mean %.3f %%  G mean %.2e max %.2e  %.2f ms/frame\n", name,
-                  s.mean_error_pct, s.max_error_pct, s.worst_frame_mean_pct, s.mean_energy, s.max_energy, s.ms_per_frame);
+                  "  %-9s mean %.3f %%  max %.3f %%  worst frame mean %.3f %%  G mean %.2e max %.2e  %.2f ms/frame  folds "
+                  "max %zu (%zu frames)\n",
+                  name, s.mean_error_pct, s.max_error_pct, s.worst_frame_mean_pct, s.mean_energy, s.max_energy,
+                  s.ms_per_frame, s.max_folds, s.frames_with_folds);
     o << buf;
   };
   line("boneless", r.boneless);
@@ -238,6 +354,16 @@ std::string accuracy_text(const AccuracyReport& r) {
     o << buf;
   }
   if (r.frames_fell_back) o << "  decoder fell back on " << r.frames_fell_back << " frames\n";
+  if (r.components_without_markers)
+    o << "  " << r.components_without_markers << " of " << r.components << " mesh parts carry no marker\n";
+  for (const WorstVertex& w : r.worst) {
+    std::snprintf(buf, sizeof buf,
+                  "  worst vertex %6u  %.3f %% at t=%.3f s (laplacian %.3f %%)  joint %-16s height %.2f  nearest marker "
+                  "%s at %.2f %%  part markers %u\n",
+                  w.vertex, w.max_pct, w.time, w.laplacian_pct, w.joint.c_str(), w.height_fraction,
+                  w.nearest_marker.c_str(), w.marker_distance_pct, w.component_markers);
+    o << buf;
+  }
   return o.str();
 }
 

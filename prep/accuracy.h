@@ -24,6 +24,9 @@ struct AccuracyOptions {
   unsigned threads = 1;     // decoder and bake threads
   bool laplacian = true;    // run the Laplacian baseline too
   double extremity_weight = 1.0, curvature_weight = 0.5;  // marker suggester bias (marker_suggest.h)
+  // Decoder overrides for diagnosis (< 0: the decoder's defaults, which is what a player uses).
+  int gn_iterations = -1, relax_sweeps = -1;
+  std::size_t worst = 0;    // report this many vertices with the largest boneless error (diagnostic)
   // Called after each frame with the fraction done (0..1), from the calling thread.
   std::function<void(double)> progress;
 };
@@ -32,6 +35,7 @@ struct MethodFrame {
   double mean_pct = 0;  // mean vertex error, % of height
   double max_pct = 0;   // max vertex error, % of height
   double energy = 0;    // normalised full-resolution G of the result (dropped markers free)
+  std::size_t folds = 0;  // triangles inverted in their local frame (prep/fold_count.h); truth's excluded
 };
 
 struct FrameAccuracy {
@@ -47,6 +51,21 @@ struct MethodSummary {
   double worst_frame_mean_pct = 0;   // largest per-frame mean
   double mean_energy = 0, max_energy = 0;
   double ms_per_frame = 0;           // wall time per frame (decode or Laplacian solve)
+  std::size_t max_folds = 0;         // most inverted triangles in one frame (not inverted in the truth)
+  std::size_t frames_with_folds = 0;
+};
+
+// A vertex with a large error over the animation, for finding out where and why.
+struct WorstVertex {
+  std::uint32_t vertex = 0;        // file vertex id
+  double max_pct = 0;              // its largest boneless error, % of height
+  double time = 0;                 // when
+  double laplacian_pct = 0;        // Laplacian error at that vertex in that frame
+  std::string joint;               // node name of its largest skin weight
+  double height_fraction = 0;      // rest height above the lowest point, fraction of height
+  double marker_distance_pct = 0;  // rest distance to the nearest marker (Euclidean), % of height
+  std::string nearest_marker;      // its name
+  std::uint32_t component_markers = 0;  // markers on its edge-connected part of the welded mesh
 };
 
 struct AccuracyReport {
@@ -64,6 +83,9 @@ struct AccuracyReport {
   bool have_laplacian = false;
   std::size_t frames_boneless_better = 0;  // frames whose boneless mean error < Laplacian's
   std::size_t frames_fell_back = 0;
+  std::vector<WorstVertex> worst;          // largest boneless errors, descending (options.worst)
+  std::size_t components = 0;              // edge-connected parts of the welded mesh
+  std::size_t components_without_markers = 0;
 };
 
 // Runs the harness on a read asset (see the file comment). `file` names it in errors and in

@@ -85,6 +85,27 @@ TEST(Accuracy, ErrorGrowsWithTheBendAndIsMeasuredAgainstTheTruth) {
   }
 }
 
+TEST(Accuracy, WorstVerticesExplainTheMaxError) {
+  AccuracyOptions opt;
+  opt.markers = 16;
+  opt.fps = 4;
+  opt.worst = 5;
+  const AccuracyReport r = run_accuracy(bending_capsule(70), opt, "capsule");
+  ASSERT_EQ(r.worst.size(), 5u);
+  EXPECT_DOUBLE_EQ(r.worst[0].max_pct, r.boneless.max_error_pct);  // the worst vertex holds the max
+  for (std::size_t i = 1; i < r.worst.size(); ++i) EXPECT_LE(r.worst[i].max_pct, r.worst[i - 1].max_pct);
+  for (const WorstVertex& w : r.worst) {
+    EXPECT_LT(w.vertex, r.vertices);
+    EXPECT_FALSE(w.joint.empty());
+    EXPECT_GE(w.height_fraction, 0.0);
+    EXPECT_LE(w.height_fraction, 1.0);
+    EXPECT_GT(w.marker_distance_pct, 0.0);  // a marker vertex itself has no error
+    EXPECT_EQ(w.component_markers, 16u);
+  }
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.components_without_markers, 0u);
+}
+
 TEST(Accuracy, DroppedMarkersAreASeededSubset) {
   AccuracyOptions opt;
   opt.markers = 20;
