@@ -6,23 +6,15 @@
 // dihedral-angle change (radians). Benchmark-only dependency (libcgal-dev).
 #include <benchmark/benchmark.h>
 
-#include <CGAL/Simple_cartesian.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/Surface_mesh_deformation.h>
-
 #include <cmath>
 #include <map>
 
+#include "benchmarks/arap_deform.h"
 #include "solver/decoder.h"
 #include "tests/solver/humanoid_scene.h"
 
 namespace boneless {
 namespace {
-
-using Kernel = CGAL::Simple_cartesian<double>;
-using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-using VertexIndex = SurfaceMesh::Vertex_index;
-using Arap = CGAL::Surface_mesh_deformation<SurfaceMesh>;
 
 constexpr int kFrames = 60;  // frames of the walk at 30 Hz
 
@@ -121,31 +113,24 @@ void BM_MeanValueDecode(benchmark::State& state) {
 void BM_CgalArap(benchmark::State& state) {
   const Scene& s = scene(std::size_t(state.range(0)));
   const int iterations = int(state.range(1));
-  SurfaceMesh sm;
-  std::vector<VertexIndex> vi;
-  for (const Vec3f& p : s.scene.mesh.positions) vi.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
-  for (const Tri& t : s.scene.mesh.triangles) sm.add_face(vi[t[0]], vi[t[1]], vi[t[2]]);
-  Arap arap(sm);
-  arap.insert_roi_vertices(sm.vertices().begin(), sm.vertices().end());
-  for (const auto& m : s.scene.markers) arap.insert_control_vertex(vi[m.vertex]);
-  if (!arap.preprocess()) {
-    state.SkipWithError("CGAL ARAP preprocess failed");
+  std::vector<Vec3d> rest;
+  for (const Vec3f& p : s.scene.mesh.positions) rest.push_back(p.cast<double>());
+  std::vector<std::uint32_t> controls;
+  for (const auto& m : s.scene.markers) controls.push_back(m.vertex);
+  std::unique_ptr<bench::ArapDeformer> arap;
+  try {
+    arap = std::make_unique<bench::ArapDeformer>(rest, s.scene.mesh.triangles, controls);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
     return;
   }
   std::vector<Vec3f> out(s.scene.mesh.vertex_count());
   ShapeMetrics sum;
   int frames = 0;
   for (auto _ : state) {
-    const auto& targets = s.frames[frames % kFrames];
-    for (std::size_t k = 0; k < targets.size(); ++k)
-      arap.set_target_position(vi[s.scene.markers[k].vertex],
-                               Kernel::Point_3(targets[k].x(), targets[k].y(), targets[k].z()));
-    arap.deform(iterations, 0.0);
+    const std::vector<Vec3d> x = arap->deform(s.frames[frames % kFrames], unsigned(iterations));
     state.PauseTiming();
-    for (std::size_t v = 0; v < vi.size(); ++v) {
-      const auto& p = sm.point(vi[v]);
-      out[v] = Vec3f(float(p.x()), float(p.y()), float(p.z()));
-    }
+    for (std::size_t v = 0; v < out.size(); ++v) out[v] = x[v].cast<float>();
     const ShapeMetrics m = s.scorer->score(out);
     sum.edge += m.edge;
     sum.dihedral += m.dihedral;

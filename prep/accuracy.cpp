@@ -173,6 +173,12 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
   std::vector<std::uint8_t> all_fixed(rep.markers, 1);
   double ms_boneless = 0, ms_laplacian = 0;
   rep.have_laplacian = opt.laplacian;
+  BaselineSolve extra;
+  double ms_extra = 0;
+  if (opt.extra.make) {
+    rep.extra_name = opt.extra.name.empty() ? "extra" : opt.extra.name;
+    extra = opt.extra.make(*rig, valid);
+  }
   std::vector<Vec3f> welded_rest(rep.welded_vertices), welded_now(rep.welded_vertices);
   for (std::size_t w = 0; w < welded_rest.size(); ++w) welded_rest[w] = rig->welded_positions[w].cast<float>();
   const FoldCounter folds(welded_rest, rig->welded_triangles);
@@ -230,11 +236,22 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
         if (e > vmax[w]) vmax[w] = e, vtime[w] = fa.time;
       }
     }
+    if (extra) {
+      t = Clock::now();
+      const std::vector<Vec3d> x = extra(targets);
+      ms_extra += ms_since(t);
+      BONELESS_ASSERT(x.size() == rep.welded_vertices, "extra baseline must return welded positions");
+      fa.extra = compare(x, truth, rig->welded_to_file, rep.height);
+      fa.extra.energy = decoder.full_energy(x, valid);
+      fa.extra.folds = count_folds(x, truth_folds);
+      if (fa.boneless.mean_pct < fa.extra.mean_pct) ++rep.frames_boneless_better_than_extra;
+    }
     rep.frames.push_back(fa);
     if (opt.progress) opt.progress(double(f + 1) / double(nframes));
   }
   summarise(rep.boneless, rep.frames, &FrameAccuracy::boneless, ms_boneless);
   if (opt.laplacian) summarise(rep.laplacian, rep.frames, &FrameAccuracy::laplacian, ms_laplacian);
+  if (extra) summarise(rep.extra, rep.frames, &FrameAccuracy::extra, ms_extra);
 
   // Components and which of them carry markers.
   const std::vector<std::uint32_t> comp =
@@ -299,6 +316,10 @@ std::string accuracy_json(const AccuracyReport& r, bool per_frame) {
     j["laplacian"] = method_json(r.laplacian);
     j["frames_boneless_better_than_laplacian"] = r.frames_boneless_better;
   }
+  if (!r.extra_name.empty()) {
+    j[r.extra_name] = method_json(r.extra);
+    j["frames_boneless_better_than_" + r.extra_name] = r.frames_boneless_better_than_extra;
+  }
   j["components"] = r.components;
   j["components_without_markers"] = r.components_without_markers;
   if (!r.worst.empty()) {
@@ -324,6 +345,9 @@ std::string accuracy_json(const AccuracyReport& r, bool per_frame) {
       if (r.have_laplacian)
         x["laplacian"] = {{"mean_pct", f.laplacian.mean_pct}, {"max_pct", f.laplacian.max_pct},
                           {"energy", f.laplacian.energy}, {"folds", f.laplacian.folds}};
+      if (!r.extra_name.empty())
+        x[r.extra_name] = {{"mean_pct", f.extra.mean_pct}, {"max_pct", f.extra.max_pct}, {"energy", f.extra.energy},
+                           {"folds", f.extra.folds}};
       arr.push_back(x);
     }
     j["per_frame"] = arr;
@@ -351,6 +375,12 @@ std::string accuracy_text(const AccuracyReport& r) {
     line("laplacian", r.laplacian);
     std::snprintf(buf, sizeof buf, "  boneless better than laplacian on %zu of %zu frames\n", r.frames_boneless_better,
                   r.frames.size());
+    o << buf;
+  }
+  if (!r.extra_name.empty()) {
+    line(r.extra_name.c_str(), r.extra);
+    std::snprintf(buf, sizeof buf, "  boneless better than %s on %zu of %zu frames\n", r.extra_name.c_str(),
+                  r.frames_boneless_better_than_extra, r.frames.size());
     o << buf;
   }
   if (r.frames_fell_back) o << "  decoder fell back on " << r.frames_fell_back << " frames\n";

@@ -8,12 +8,28 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/gltf_io.h"
+#include "core/types.h"
+
+namespace boneless::solver {
+struct Rig;
+}
 
 namespace boneless::prep {
+
+// A further baseline run on the same frames with the same markers (the benchmarks' CGAL ARAP,
+// which the library cannot depend on). `make` is called once per run, after the bake, with the rig
+// and the per-marker valid flags (dropped markers 0); the solve it returns is called once per
+// frame, in order, with every marker's target (rig order) and returns welded positions.
+using BaselineSolve = std::function<std::vector<Vec3d>(std::span<const Vec3f> targets)>;
+struct ExtraBaseline {
+  std::string name;  // JSON key and text label, e.g. "arap"
+  std::function<BaselineSolve(const solver::Rig& rig, std::span<const std::uint8_t> valid)> make;
+};
 
 struct AccuracyOptions {
   std::size_t markers = 40;
@@ -26,6 +42,7 @@ struct AccuracyOptions {
   double extremity_weight = 1.0, curvature_weight = 0.5;  // marker suggester bias (marker_suggest.h)
   // Decoder overrides for diagnosis (< 0: the decoder's defaults, which is what a player uses).
   int gn_iterations = -1, relax_sweeps = -1;
+  ExtraBaseline extra;       // run when extra.make is set
   std::size_t worst = 0;    // report this many vertices with the largest boneless error (diagnostic)
   // Called after each frame with the fraction done (0..1), from the calling thread.
   std::function<void(double)> progress;
@@ -40,7 +57,7 @@ struct MethodFrame {
 
 struct FrameAccuracy {
   double time = 0;
-  MethodFrame boneless, laplacian;
+  MethodFrame boneless, laplacian, extra;
   double truth_energy = 0;  // normalised G of the ground truth itself
   bool fell_back = false;   // the decoder kept the last good pose
 };
@@ -79,8 +96,10 @@ struct AccuracyReport {
   double fps = 0;
   double bake_seconds = 0;
   std::vector<FrameAccuracy> frames;
-  MethodSummary boneless, laplacian;
+  MethodSummary boneless, laplacian, extra;
   bool have_laplacian = false;
+  std::string extra_name;                  // empty: no extra baseline ran
+  std::size_t frames_boneless_better_than_extra = 0;
   std::size_t frames_boneless_better = 0;  // frames whose boneless mean error < Laplacian's
   std::size_t frames_fell_back = 0;
   std::vector<WorstVertex> worst;          // largest boneless errors, descending (options.worst)

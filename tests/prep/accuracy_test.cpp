@@ -10,6 +10,7 @@
 #include "core/gltf_io.h"
 #include "core/shapes.h"
 #include "prep/accuracy.h"
+#include "solver/rig.h"
 
 namespace boneless::prep {
 namespace {
@@ -158,6 +159,40 @@ TEST(Accuracy, JsonHasTheReportedFields) {
   EXPECT_EQ(j["per_frame"].size(), r.frames.size());
   EXPECT_EQ(j["markers"].get<std::size_t>(), 12u);
   EXPECT_FALSE(accuracy_text(r).empty());
+}
+
+TEST(Accuracy, ExtraBaselineRunsOnTheSameFramesAndMarkers) {
+  AccuracyOptions opt;
+  opt.markers = 20;
+  opt.fps = 4;
+  opt.drop_fraction = 0.3;
+  int made = 0, solves = 0;
+  std::size_t valid_seen = 0;
+  opt.extra.name = "rest";
+  // A baseline that ignores the targets and keeps the rest pose: its error is the pose's own
+  // displacement, larger than either solver's.
+  opt.extra.make = [&](const solver::Rig& rig, std::span<const std::uint8_t> valid) -> BaselineSolve {
+    ++made;
+    for (std::uint8_t v : valid) valid_seen += v ? 1 : 0;
+    EXPECT_EQ(valid.size(), rig.marker_count());
+    const std::vector<Vec3d> rest = rig.welded_positions;
+    return [&solves, rest](std::span<const Vec3f> targets) {
+      ++solves;
+      EXPECT_EQ(targets.size(), 20u);
+      return rest;
+    };
+  };
+  const AccuracyReport r = run_accuracy(bending_capsule(60), opt, "capsule");
+  EXPECT_EQ(made, 1);
+  EXPECT_EQ(std::size_t(solves), r.frames.size());
+  EXPECT_EQ(valid_seen, 20u - r.dropped.size());
+  EXPECT_EQ(r.extra_name, "rest");
+  EXPECT_GT(r.extra.mean_error_pct, r.boneless.mean_error_pct);
+  EXPECT_EQ(r.frames_boneless_better_than_extra, r.frames.size() - 1);  // all but the unbent first frame
+  const nlohmann::json j = nlohmann::json::parse(accuracy_json(r, true));
+  ASSERT_TRUE(j.contains("rest"));
+  EXPECT_DOUBLE_EQ(j["rest"]["max_error_pct"].get<double>(), r.extra.max_error_pct);
+  EXPECT_TRUE(j["per_frame"][0].contains("rest"));
 }
 
 }  // namespace
