@@ -17,6 +17,8 @@
 #include "shaders/normals_comp.h"
 #include "shaders/overlay_frag.h"
 #include "shaders/overlay_vert.h"
+#include "shaders/shadow_frag.h"
+#include "shaders/shadow_vert.h"
 
 namespace boneless::runtime {
 namespace {
@@ -41,10 +43,15 @@ struct GraphicsDesc {
   std::vector<VkVertexInputBindingDescription> bindings;
   std::vector<VkVertexInputAttributeDescription> attributes;
   VkPolygonMode polygon = VK_POLYGON_MODE_FILL;
-  bool depth = true;
-  bool blend = false;
+  bool depth = true;        // depth test
+  bool depth_write = true;  // with the test
+  enum class Blend { kNone, kAlpha, kMultiply } blend = Blend::kNone;  // kMultiply: dst *= src
   bool depth_bias = false;
 };
+
+// Ground tessellation (shaders/ground.vert) and contact-shadow patch (shaders/shadow.vert).
+constexpr std::uint32_t kGroundVertices = 6 * 32 * 32;
+constexpr std::uint32_t kShadowVertices = 6 * (kShadowGrid + 1) * (kShadowGrid + 1);
 
 VkPipeline make_graphics(VkDevice device, VkPipelineLayout layout, VkFormat color, VkFormat depth_format,
                          const GraphicsDesc& d) {
@@ -76,11 +83,19 @@ VkPipeline make_graphics(VkDevice device, VkPipelineLayout layout, VkFormat colo
   ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
   VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   ds.depthTestEnable = d.depth ? VK_TRUE : VK_FALSE;
-  ds.depthWriteEnable = d.depth ? VK_TRUE : VK_FALSE;
+  ds.depthWriteEnable = d.depth && d.depth_write ? VK_TRUE : VK_FALSE;
   ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
   VkPipelineColorBlendAttachmentState att{};
   att.colorWriteMask = 0xf;
-  if (d.blend) {
+  if (d.blend == GraphicsDesc::Blend::kMultiply) {
+    att.blendEnable = VK_TRUE;
+    att.srcColorBlendFactor = VK_BLEND_FACTOR_ZERO;
+    att.dstColorBlendFactor = VK_BLEND_FACTOR_SRC_COLOR;
+    att.colorBlendOp = VK_BLEND_OP_ADD;
+    att.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.alphaBlendOp = VK_BLEND_OP_ADD;
+  } else if (d.blend == GraphicsDesc::Blend::kAlpha) {
     att.blendEnable = VK_TRUE;
     att.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
     att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
@@ -248,6 +263,12 @@ void RendererBase::create_pipelines() {
   }
   GraphicsDesc ground{k_ground_vert_spv, sizeof(k_ground_vert_spv), k_ground_frag_spv, sizeof(k_ground_frag_spv)};
   ground_pipeline_ = make_graphics(dev, graphics_pipeline_layout_, color_format_, kDepthFormat, ground);
+  // Coplanar with the ground: pulled towards the camera by a depth bias, tested, not written.
+  GraphicsDesc shadow{k_shadow_vert_spv, sizeof(k_shadow_vert_spv), k_shadow_frag_spv, sizeof(k_shadow_frag_spv)};
+  shadow.depth_write = false;
+  shadow.depth_bias = true;
+  shadow.blend = GraphicsDesc::Blend::kMultiply;
+  shadow_pipeline_ = make_graphics(dev, graphics_pipeline_layout_, color_format_, kDepthFormat, shadow);
   GraphicsDesc marker{k_marker_vert_spv, sizeof(k_marker_vert_spv), k_marker_frag_spv, sizeof(k_marker_frag_spv)};
   marker.bindings = {{0, 12, VK_VERTEX_INPUT_RATE_INSTANCE}};
   marker.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
@@ -256,7 +277,7 @@ void RendererBase::create_pipelines() {
   overlay.bindings = {{0, sizeof(OverlayVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   overlay.attributes = {{0, 0, VK_FORMAT_R32G32_SFLOAT, 0}, {1, 0, VK_FORMAT_R8G8B8A8_UNORM, 8}};
   overlay.depth = false;
-  overlay.blend = true;
+  overlay.blend = GraphicsDesc::Blend::kAlpha;
   overlay_pipeline_ = make_graphics(dev, graphics_pipeline_layout_, color_format_, kDepthFormat, overlay);
 
   VkShaderModule cs = make_module(dev, k_normals_comp_spv, sizeof(k_normals_comp_spv));
@@ -290,8 +311,8 @@ void RendererBase::destroy_base() {
   }
   for (auto& fence : fences_)
     if (fence) vkDestroyFence(dev, fence, nullptr), fence = VK_NULL_HANDLE;
-  for (VkPipeline p : {mesh_pipeline_, wire_pipeline_, ground_pipeline_, marker_pipeline_, overlay_pipeline_,
-                       normals_pipeline_})
+  for (VkPipeline p : {mesh_pipeline_, wire_pipeline_, ground_pipeline_, shadow_pipeline_, marker_pipeline_,
+                       overlay_pipeline_, normals_pipeline_})
     if (p) vkDestroyPipeline(dev, p, nullptr);
   vkDestroyPipelineLayout(dev, graphics_pipeline_layout_, nullptr);
   vkDestroyPipelineLayout(dev, compute_pipeline_layout_, nullptr);
@@ -574,7 +595,11 @@ void RendererBase::record(VkCommandBuffer cmd, int slot, const TargetImage& targ
   vkCmdPushConstants(cmd, graphics_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, 16, push);
   if (options_.ground) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_pipeline_);
-    vkCmdDraw(cmd, 6, 1, 0, 0);
+    vkCmdDraw(cmd, kGroundVertices, 1, 0, 0);
+    if (options_.shading.shadow_strength > 0) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline_);
+      vkCmdDraw(cmd, kShadowVertices, 1, 0, 0);
+    }
   }
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mesh_pipeline_);
   VkBuffer vbs[2] = {f.vertices.buffer, uvs_.buffer};

@@ -104,6 +104,7 @@ class RendererBase : public Renderer {
   VkDescriptorPool descriptor_pool_ = VK_NULL_HANDLE;
   VkPipelineLayout graphics_pipeline_layout_ = VK_NULL_HANDLE, compute_pipeline_layout_ = VK_NULL_HANDLE;
   VkPipeline mesh_pipeline_ = VK_NULL_HANDLE, wire_pipeline_ = VK_NULL_HANDLE, ground_pipeline_ = VK_NULL_HANDLE,
+             shadow_pipeline_ = VK_NULL_HANDLE,
              marker_pipeline_ = VK_NULL_HANDLE, overlay_pipeline_ = VK_NULL_HANDLE, normals_pipeline_ = VK_NULL_HANDLE;
   VkSampler sampler_ = VK_NULL_HANDLE;
   Image texture_;

@@ -2,7 +2,7 @@
 # the include directory holding "shaders/<name>_<stage>.h" (array k_<name>_<stage>_spv).
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 
-set(boneless_shader_sources mesh.vert mesh.frag ground.vert ground.frag marker.vert marker.frag
+set(boneless_shader_sources mesh.vert mesh.frag ground.vert ground.frag shadow.vert shadow.frag marker.vert marker.frag
     overlay.vert overlay.frag normals.comp)
 set(shader_out ${CMAKE_CURRENT_BINARY_DIR}/include/shaders)
 set(shader_headers "")
