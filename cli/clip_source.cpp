@@ -95,7 +95,11 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
   if (end_ <= first_) throw InputError(clip.string(), "", "the frame range holds no frame (the clip has " + std::to_string(n) + ")");
   rate_ = stream_->rate() > 0 ? stream_->rate() : 30.0;
   if (stream_->rate() <= 0) warnings_.push_back("the clip states no frame rate; playing at 30 fps");
-  output_rate_ = options.output_fps > 0 ? options.output_fps : rate_;
+  output_rate_ = rate_;
+  if (options.output_fps > 0)
+    output_rate_ = options.output_fps;
+  else if (options.max_output_fps > 0 && rate_ > options.max_output_fps * (1 + 1e-9))
+    output_rate_ = rate_ / std::ceil(rate_ / options.max_output_fps - 1e-9);
   count_ = std::max<std::size_t>(1, std::size_t(double(end_ - first_) * output_rate_ / rate_));
 
   // Camera and ground: the box of the targets over a sample of the frames, padded by the

@@ -22,6 +22,10 @@ struct ClipSourceOptions {
   std::int64_t first_frame = 0;  // range of the clip to play, end exclusive (clamped)
   std::int64_t end_frame = -1;   // -1: to the end
   double output_fps = 0;         // > 0: resample the clip to this rate (nearest frame)
+  // output_fps 0 and this > 0: a clip faster than this plays at its rate divided by the
+  // smallest integer that brings it to this or below (60 Hz -> 30, 100 Hz -> 25), i.e. every
+  // k-th clip frame, evenly spaced in time.
+  double max_output_fps = 0;
 };
 
 // Per frame, what the decoder said (for --stats and the exit summary).

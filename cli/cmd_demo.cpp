@@ -88,6 +88,7 @@ Registration reg{{"demo", "The bundled default: a generated character walks (win
                       const bool display = std::getenv("DISPLAY") != nullptr;
                       if (display && !o->force_video) {
                         r.target = runtime::RenderTarget::kWindow;
+                        r.max_fps = 30.0;  // like `play --fps auto`: the 60 Hz walk shown at 30 fps
                         auto source = make_clip_source(r);
                         run_playback(r, *source);
                         return kExitOk;

@@ -35,7 +35,12 @@ nlohmann::json to_json(const StatSummary& s) {
 PlaybackSummary summarize(const std::vector<FrameStats>& frames, double wall_s, std::size_t warmup) {
   PlaybackSummary s;
   s.frames = frames.size();
-  for (const auto& f : frames) s.dropped += f.dropped;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::size_t d = frames[i].dropped + (frames[i].late ? 1 : 0);
+    s.dropped += d;
+    s.late += frames[i].late ? 1 : 0;
+    if (i >= warmup) s.dropped_after_warmup += d;
+  }
   s.wall_s = wall_s;
   s.fps = wall_s > 0 ? frames.size() / wall_s : 0;
   s.source_ms = summarize_field(frames, warmup, &FrameStats::source_ms);
@@ -55,8 +60,8 @@ std::string format_summary(const PlaybackSummary& s) {
                   v.p95, v.max);
     return std::string(l);
   };
-  std::snprintf(buf, sizeof buf, "%zu frames in %.2f s (%.1f fps), %zu dropped\n", s.frames, s.wall_s, s.fps,
-                s.dropped);
+  std::snprintf(buf, sizeof buf, "%zu frames in %.2f s (%.1f fps), %zu dropped (%zu of them shown late), %zu after warm-up\n",
+                s.frames, s.wall_s, s.fps, s.dropped, s.late, s.dropped_after_warmup);
   return buf + line("source", s.source_ms) + line("wait", s.wait_ms) + line("normals", s.normals_ms) +
          line("render", s.render_ms) + line("output", s.output_ms) + line("total", s.total_ms);
 }
@@ -65,6 +70,7 @@ void write_stats_json(const std::filesystem::path& path, const std::vector<Frame
                       const PlaybackSummary& summary) {
   nlohmann::json j;
   j["summary"] = {{"frames", summary.frames},       {"dropped", summary.dropped},
+                  {"late", summary.late},           {"dropped_after_warmup", summary.dropped_after_warmup},
                   {"wall_s", summary.wall_s},       {"fps", summary.fps},
                   {"source_ms", to_json(summary.source_ms)}, {"wait_ms", to_json(summary.wait_ms)},
                   {"normals_ms", to_json(summary.normals_ms)}, {"render_ms", to_json(summary.render_ms)},
@@ -73,7 +79,7 @@ void write_stats_json(const std::filesystem::path& path, const std::vector<Frame
   for (const auto& f : frames) {
     nlohmann::json e = {{"frame", f.frame},         {"source_ms", f.source_ms}, {"wait_ms", f.wait_ms},
                         {"normals_ms", f.normals_ms}, {"render_ms", f.render_ms}, {"output_ms", f.output_ms},
-                        {"total_ms", f.total_ms},   {"dropped", f.dropped}};
+                        {"total_ms", f.total_ms},   {"dropped", f.dropped},     {"late", f.late}};
     nlohmann::json src = nlohmann::json::object();
     for (const auto& [name, ms] : f.source_timings) src[name] = ms;
     e["source"] = src;

@@ -19,6 +19,9 @@ struct FrameStats {
   double output_ms = 0;      // read-back + on_frame callback (render to file)
   double total_ms = 0;       // wall time since the previous frame was shown
   std::size_t dropped = 0;   // clip frames skipped just before this one (real-time catch-up)
+  bool late = false;         // real time: drawn after its display slot ended (the time the next
+                             // frame was due), so the previous frame stayed up one period more;
+                             // counts as a dropped frame
   std::vector<std::pair<std::string, double>> source_timings;  // the source's own breakdown
 };
 
@@ -27,13 +30,16 @@ struct StatSummary {
 };
 
 struct PlaybackSummary {
-  std::size_t frames = 0, dropped = 0;
+  std::size_t frames = 0;
+  std::size_t dropped = 0;         // frames skipped + frames shown late, over all frames
+  std::size_t late = 0;            // of those, frames shown late
+  std::size_t dropped_after_warmup = 0;  // dropped, not counting the warm-up frames
   double wall_s = 0, fps = 0;
   StatSummary source_ms, wait_ms, normals_ms, render_ms, output_ms, total_ms;
 };
 
-// Summary over `frames`, skipping the first `warmup` frames for the timing statistics (all
-// frames count for `frames` and `dropped`). wall_s is supplied by the caller.
+// Summary over `frames`, skipping the first `warmup` frames for the timing statistics and
+// dropped_after_warmup (all frames count for `frames`, `dropped` and `late`). wall_s is supplied by the caller.
 PlaybackSummary summarize(const std::vector<FrameStats>& frames, double wall_s, std::size_t warmup = 0);
 
 // Several lines of text for the terminal at exit.

@@ -259,6 +259,9 @@ PlaybackSummary Player::run() {
       renderer_.set_overlay_text(overlay_text(shown));
     }
     const FrameTimings ft = renderer_.draw(current.positions, current.markers, camera);
+    // The display slot of this frame ends when the next one is due: drawn (submitted and
+    // presented) after that, the previous frame stayed on screen one period too long.
+    if (options_.real_time && !paused_ && !step_ && Clock::now() > due(frame + 1)) st.late = true;
     st.normals_ms = ft.normals_ms;
     st.render_ms = ft.total_ms - ft.normals_ms;
     if (!ft.presented) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // minimised
@@ -274,7 +277,7 @@ PlaybackSummary Player::run() {
     last_shown = now;
     if (stats_.empty()) run_start = now - std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double, std::milli>(st.total_ms));
-    dropped_total_ += st.dropped;
+    dropped_total_ += st.dropped + (st.late ? 1 : 0);
     const double values[5] = {st.source_ms, st.wait_ms, st.normals_ms, st.render_ms, st.total_ms};
     for (int i = 0; i < 5; ++i) smoothed_[i] = stats_.empty() ? values[i] : 0.9 * smoothed_[i] + 0.1 * values[i];
     stats_.push_back(std::move(st));

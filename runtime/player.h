@@ -1,6 +1,9 @@
 // The player loop: a worker thread produces frame t+1 from the FrameSource (stream, decode ...)
-// while the main thread renders frame t. Paced to the clip's rate times a speed factor (real
-// time: late frames are dropped to catch up) or as fast as possible (render to file). Keys:
+// while the main thread renders frame t. Paced to the source's rate times a speed factor, or as
+// fast as possible (render to file). Real time: frame f is due at start + f / rate; a frame drawn
+// after the next one is due counts as dropped (shown late: the previous frame stayed up one period
+// too long), and when the loop falls more than half a period behind it skips frames to catch up,
+// each skipped frame counted as dropped. Keys:
 // space pause, right/period step, R/home restart, +/- speed, M markers, W wireframe, Esc/Q quit.
 #pragma once
 

@@ -43,6 +43,7 @@ TEST(Player, RenderToFileShowsEveryFrameInOrder) {
   for (std::size_t i = 0; i < shown.size(); ++i) EXPECT_EQ(shown[i], i);
   EXPECT_EQ(s.frames, 24u);
   EXPECT_EQ(s.dropped, 0u);
+  EXPECT_EQ(s.late, 0u) << "not real time: no display deadline";
   EXPECT_EQ(last_done, 24u);
   EXPECT_EQ(last_total, 24u);
   ASSERT_EQ(images.size(), 2u);
@@ -160,14 +161,21 @@ TEST(Player, RealTimeDropsFramesWhenTheSourceIsSlow) {
   const PlaybackSummary s = player.run();
   EXPECT_LT(s.frames, 30u);
   EXPECT_GT(s.dropped, 0u);
-  std::size_t accounted = 0;
+  std::size_t accounted = 0, skipped = 0, late = 0;
   for (std::size_t i = 0; i < player.stats().size(); ++i) {
     accounted += 1 + player.stats()[i].dropped;
+    skipped += player.stats()[i].dropped;
+    late += player.stats()[i].late ? 1 : 0;
     if (i) {
       EXPECT_GT(player.stats()[i].frame, player.stats()[i - 1].frame);
     }
   }
   EXPECT_EQ(player.stats().back().frame + 1, accounted) << "shown + dropped = frames passed";
+  // A 35 ms source at 100 Hz: frames arrive after their slot, so shown frames are late too, and
+  // the summary counts both kinds.
+  EXPECT_GT(late, 0u);
+  EXPECT_EQ(s.late, late);
+  EXPECT_EQ(s.dropped, skipped + late);
 }
 
 TEST(Player, RealTimeIsNeverFasterThanTheClip) {

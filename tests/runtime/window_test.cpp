@@ -86,7 +86,7 @@ TEST(Window, PlayerRunsInTheWindow) {
   Player player(*r, source, po);
   const PlaybackSummary s = player.run();
   EXPECT_GT(s.frames, 0u);
-  EXPECT_EQ(s.frames + s.dropped, player.stats().back().frame + 1);
+  EXPECT_EQ(s.frames + s.dropped - s.late, player.stats().back().frame + 1) << "shown + skipped = frames passed";
   EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
 }
 
