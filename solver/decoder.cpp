@@ -122,35 +122,48 @@ const EncodedSet& Decoder::full_encoding() {
       pool_->parallel_for(f.size(), 4096, body);
     else
       body(0, f.size());
+    // Colours for Gauss-Seidel: every hierarchy level is an independent set of the full mesh
+    // too (collapses never remove an edge between two surviving vertices, so two vertices
+    // adjacent here would have been adjacent when their level was removed). Coarsest first,
+    // as in the decode; the free base vertices, which may touch each other, go first and serially.
+    const Hierarchy& h = rig_->hierarchy;
+    std::vector<std::uint8_t> is_marker(h.vertex_count, 0);
+    for (std::uint32_t m : h.markers) is_marker[m] = 1;
+    relax_groups_.clear();
+    relax_groups_.emplace_back();
+    for (std::uint32_t v : h.base)
+      if (!is_marker[v]) relax_groups_.back().push_back(v);
+    for (std::size_t l = h.levels.size(); l-- > 0;) {
+      relax_groups_.emplace_back(h.levels[l].vertices);
+      std::sort(relax_groups_.back().begin(), relax_groups_.back().end());
+    }
   }
   return *full_;
 }
 
 void Decoder::relax(int sweeps) {
-  const EncodedSet& full = full_encoding();
-  const std::size_t n = full.size();
+  const EncodedSet& full = full_encoding();  // entry v encodes vertex v
   const double omega = settings_.relax_damping;
-  trial_.resize(x_.size());
   for (int s = 0; s < sweeps; ++s) {
-    auto body = [&](std::size_t b, std::size_t e) {
-      const Vec3d* pos = x_.data();
-      for (std::size_t k = b; k < e; ++k) {
-        const std::uint32_t v = full.vertices[k];
-        if (vertex_fixed_[v] || full.kinds[k] == EncodingKind::kNone) {
-          trial_[v] = pos[v];
-          continue;
+    for (std::size_t g = 0; g < relax_groups_.size(); ++g) {
+      const std::vector<std::uint32_t>& group = relax_groups_[g];
+      // In place: a group never reads its own vertices (the base group runs serially).
+      auto body = [&](std::size_t b, std::size_t e) {
+        Vec3d* pos = x_.data();
+        for (std::size_t i = b; i < e; ++i) {
+          const std::uint32_t v = group[i];
+          if (vertex_fixed_[v] || full.kinds[v] == EncodingKind::kNone) continue;
+          const std::uint32_t o = full.offsets[v];
+          const Vec3d f = decode_vertex_indexed(full.kinds[v], full.weights.data() + o, full.coef[v],
+                                                full.ring.data() + o, full.offsets[v + 1] - o, pos);
+          pos[v] += (omega * double(relax_weight_[v])) * (f - pos[v]);
         }
-        const std::uint32_t o = full.offsets[k];
-        const Vec3d f = decode_vertex_indexed(full.kinds[k], full.weights.data() + o, full.coef[k], full.ring.data() + o,
-                                              full.offsets[k + 1] - o, pos);
-        trial_[v] = pos[v] + (omega * double(relax_weight_[k])) * (f - pos[v]);
-      }
-    };
-    if (pool_ && n >= 512)
-      pool_->parallel_for(n, 1024, body);
-    else
-      body(0, n);
-    x_.swap(trial_);
+      };
+      if (pool_ && g > 0 && group.size() >= 512)
+        pool_->parallel_for(group.size(), 256, body);
+      else
+        body(0, group.size());
+    }
   }
 }
 

@@ -21,13 +21,14 @@ namespace boneless::solver {
 
 struct DecoderSettings {
   unsigned threads = 1;  // total threads, the caller included (1 = no pool)
-  GaussNewtonOptions gauss_newton{.max_iterations = 4, .relative_tolerance = 2e-3};
+  GaussNewtonOptions gauss_newton{.max_iterations = 3, .relative_tolerance = 2e-3};
   bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
-  // Jacobi sweeps v_i <- F_i(V) with the full-resolution encoding after the last level: they
-  // damp the high-frequency error that vertex splits leave (about one level pass each).
+  // Gauss-Seidel sweeps v_i <- F_i(V) with the full-resolution encoding after the last level,
+  // coloured by hierarchy level (so parallel and deterministic): they damp the high-frequency
+  // error that vertex splits leave (about one level pass each).
   int relax_sweeps = 2;
-  double relax_damping = 1.0;  // 1 = plain Jacobi
+  double relax_damping = 1.0;  // 1 = plain Gauss-Seidel
 };
 
 struct FrameReport {
@@ -85,6 +86,7 @@ class Decoder {
   std::unique_ptr<GaussNewtonSolver> gn_;
   std::unique_ptr<EncodedSet> full_;
   std::vector<float> relax_weight_;  // per full-resolution entry: 1 / max(1, sensitivity)
+  std::vector<std::vector<std::uint32_t>> relax_groups_;  // Gauss-Seidel colours (see full_encoding)
   std::vector<Vec3d> x_, last_good_, trial_;
   std::vector<std::uint8_t> vertex_fixed_;  // per welded vertex, this frame
   std::vector<std::vector<std::uint32_t>> base_nearest_;  // per base vertex: markers by rest distance
