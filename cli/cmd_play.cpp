@@ -15,6 +15,7 @@ struct PlayOptions {
   std::string size = "1280x720";
   bool no_vsync = false;
   std::string fps = "auto";
+  std::string present = "auto";
 };
 
 // The display rate `play` aims for when --fps is auto: what lavapipe holds at 1280x720 for a 50K
@@ -48,6 +49,10 @@ Registration reg{{"play", "Play a clip on a rig in a window (real time)", [](CLI
                                    "(the clip resampled in time, nearest frame)");
                     sub.add_flag("--loop", o->request.loop, "restart at the end");
                     sub.add_flag("--no-vsync", o->no_vsync, "present without waiting for vertical sync");
+                    sub.add_option("--present", o->present,
+                                   "auto (default: MIT-SHM on a software Vulkan device when the X server has no "
+                                   "DRI3, e.g. lavapipe under Xvfb; else the swapchain), swapchain, shm")
+                        ->check(CLI::IsMember({"auto", "swapchain", "shm"}));
                     sub.add_flag("--wireframe", o->request.wireframe, "start in wireframe");
                     sub.add_option("--stats", o->request.stats_json, "write per-frame statistics (JSON)");
                     sub.footer("Frames are paced to the display rate; one drawn after the next is due, or skipped to "
@@ -60,6 +65,9 @@ Registration reg{{"play", "Play a clip on a rig in a window (real time)", [](CLI
                       parse_size(o->size, o->request.width, o->request.height);
                       parse_fps(o->fps, o->request);
                       o->request.vsync = !o->no_vsync;
+                      o->request.present = o->present == "shm"         ? runtime::WindowPresent::kShm
+                                           : o->present == "swapchain" ? runtime::WindowPresent::kSwapchain
+                                                                       : runtime::WindowPresent::kAuto;
                       o->request.target = runtime::RenderTarget::kWindow;
                       auto source = make_clip_source(o->request);
                       run_playback(o->request, *source);

@@ -60,6 +60,7 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
 
   runtime::RendererOptions ro;
   ro.vsync = request.vsync;
+  ro.present = request.present;
   ro.wireframe = request.wireframe;
   ro.title = "boneless - " + request.clip.filename().string();
   auto renderer = runtime::Renderer::create(request.target, request.width, request.height, ro);

@@ -24,6 +24,7 @@ struct PlaybackRequest {
   bool loop = false;
   double speed = 1.0;
   bool vsync = true;
+  runtime::WindowPresent present = runtime::WindowPresent::kAuto;
   bool wireframe = false;
   std::string stats_json;       // per-frame statistics file, or ""
   std::optional<double> bvh_scale;  // BVH units -> model units

@@ -29,6 +29,11 @@ namespace boneless::runtime {
 
 enum class RenderTarget { kOffscreen, kWindow };
 enum class NormalsMode { kCpu, kCompute };
+// How the window reaches the screen. kAuto: kShm on a CPU Vulkan device (lavapipe) when the X
+// server has MIT-SHM but no DRI3 (Xvfb, most remote/virtual servers), where Mesa's WSI would send
+// each frame through the X socket; the swapchain otherwise. kShm: render into our own image and
+// XShmPutImage it (falls back to the swapchain when the server or visual cannot take it).
+enum class WindowPresent { kAuto, kSwapchain, kShm };
 
 struct Shading {
   Vec3f base_color{0.78f, 0.72f, 0.66f};
@@ -42,7 +47,8 @@ struct Shading {
 struct RendererOptions {
   bool validation = false;                 // VK_LAYER_KHRONOS_validation with a counting messenger
   bool synchronization_validation = false; // also the layer's synchronization validation
-  bool vsync = true;                       // window: FIFO; off: MAILBOX, else IMMEDIATE
+  bool vsync = true;                       // window swapchain: FIFO; off: MAILBOX, else IMMEDIATE
+  WindowPresent present = WindowPresent::kAuto;
   std::string title = "boneless";
   NormalsMode normals = NormalsMode::kCpu;
   unsigned normal_threads = 0;             // CPU normals: threads (0 = hardware concurrency)
@@ -111,6 +117,8 @@ class Renderer {
   // the last call.
   virtual std::vector<Key> poll_events(Camera& camera) { return {}; }
   virtual bool should_close() const { return false; }
+  // Window target: true when frames reach the screen through MIT-SHM (see WindowPresent).
+  virtual bool presents_through_shm() const { return false; }
   // Resizes the window (tests; users resize with the mouse). Offscreen: recreates the image.
   virtual void resize(std::uint32_t width, std::uint32_t height) = 0;
 };

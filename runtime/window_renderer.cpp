@@ -1,6 +1,14 @@
 // The window target: a GLFW window with a Vulkan swapchain. Handles resize and minimise,
 // recreates out-of-date / suboptimal swapchains, vsync on = FIFO, off = MAILBOX else IMMEDIATE.
 // One acquire semaphore per frame in flight, one render-finished semaphore per swapchain image.
+//
+// Present through MIT-SHM (options.present, auto on a CPU device with an X server lacking DRI3,
+// e.g. lavapipe under Xvfb): Mesa's X11 WSI then has no shared-memory path and sends every frame
+// as an XPutImage request through the socket (3.7 MB at 1280x720: about 8 ms of kernel copies in
+// the client and 20+ ms in the X server per frame, measured). Instead each frame is rendered into
+// an image of ours, copied into a host-visible buffer in the same submission, and after its fence
+// written into a shared-memory XImage that XShmPutImage hands to the server without a copy
+// through the socket. The frame is on screen when draw() returns (no extra latency).
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
@@ -10,8 +18,26 @@
 
 #include "runtime/renderer_base.h"
 
+// X11 last: its macros (Success, None, Status ...) clash with Eigen's names.
+#include <X11/Xlib.h>
+#include <X11/Xutil.h>
+#include <X11/extensions/XShm.h>
+#include <sys/ipc.h>
+#include <sys/shm.h>
+
+// From <GLFW/glfw3native.h>, declared here: with GLFW_EXPOSE_NATIVE_X11 that header also
+// includes Xrandr.h, which Debian's libglfw3-dev does not pull in.
+extern "C" Display* glfwGetX11Display(void);
+extern "C" Window glfwGetX11Window(GLFWwindow* window);
+
 namespace boneless::runtime {
 namespace {
+
+bool g_x_error = false;
+int record_x_error(Display*, XErrorEvent*) {
+  g_x_error = true;
+  return 0;
+}
 
 class WindowRenderer final : public RendererBase {
  public:
@@ -74,7 +100,102 @@ class WindowRenderer final : public RendererBase {
     instance_ = ctx->instance();
     init(std::move(ctx), format, {std::max(1u, static_cast<std::uint32_t>(fw)), std::max(1u, static_cast<std::uint32_t>(fh))});
     for (auto& s : acquired_) s = make_semaphore();
-    create_swapchain();
+    if (want_shm(options)) shm_ = create_shm_targets();
+    if (!shm_) create_swapchain();
+  }
+
+  // MIT-SHM presentation: asked for, or auto on a CPU device when the X server has MIT-SHM
+  // but no DRI3 (Mesa's WSI falls back to XPutImage through the socket there).
+  bool want_shm(const RendererOptions& options) {
+    if (options.present == WindowPresent::kSwapchain) return false;
+    Display* dpy = glfwGetX11Display();
+    if (!dpy || !XShmQueryExtension(dpy)) return false;
+    if (options.present == WindowPresent::kShm) return true;
+    VkPhysicalDeviceProperties props;
+    vkGetPhysicalDeviceProperties(ctx().physical(), &props);
+    int op = 0, ev = 0, err = 0;
+    return props.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU && !XQueryExtension(dpy, "DRI3", &op, &ev, &err);
+  }
+
+  // (Re)creates the shared-memory XImage, the colour image and the readback buffer per frame in
+  // flight for extent_. False (nothing created) when the visual is not 24/32-bit BGRX or the
+  // server refuses the segment.
+  bool create_shm_targets() {
+    destroy_shm_targets();
+    if (color_format_ != VK_FORMAT_B8G8R8A8_UNORM) return false;  // the XImage is BGRX in memory
+    Display* dpy = glfwGetX11Display();
+    const Window win = glfwGetX11Window(window_);
+    XWindowAttributes wa;
+    if (!XGetWindowAttributes(dpy, win, &wa) || wa.depth < 24 || wa.visual->red_mask != 0xff0000 ||
+        wa.visual->green_mask != 0xff00 || wa.visual->blue_mask != 0xff)
+      return false;
+    XImage* img = XShmCreateImage(dpy, wa.visual, static_cast<unsigned>(wa.depth), ZPixmap, nullptr, &shm_info_,
+                                  extent_.width, extent_.height);
+    if (!img) return false;
+    if (img->bits_per_pixel != 32) {
+      XDestroyImage(img);
+      return false;
+    }
+    shm_info_.shmid = shmget(IPC_PRIVATE, std::size_t(img->bytes_per_line) * img->height, IPC_CREAT | 0600);
+    if (shm_info_.shmid < 0) {
+      XDestroyImage(img);
+      return false;
+    }
+    shm_info_.shmaddr = img->data = static_cast<char*>(shmat(shm_info_.shmid, nullptr, 0));
+    shm_info_.readOnly = False;
+    g_x_error = false;
+    auto* old = XSetErrorHandler(record_x_error);
+    const bool attached = XShmAttach(dpy, &shm_info_) && (XSync(dpy, False), !g_x_error);
+    XSetErrorHandler(old);
+    shmctl(shm_info_.shmid, IPC_RMID, nullptr);  // freed once both sides detach
+    if (!attached) {
+      shmdt(shm_info_.shmaddr);
+      img->data = nullptr;
+      XDestroyImage(img);
+      return false;
+    }
+    shm_image_ = img;
+    shm_gc_ = XCreateGC(dpy, win, 0, nullptr);
+    for (int i = 0; i < kFramesInFlight; ++i) {
+      shm_colors_[i] = ctx().create_image(extent_, color_format_,
+                                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+      shm_readback_[i] = ctx().create_buffer(VkDeviceSize(extent_.width) * extent_.height * 4,
+                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, true);
+    }
+    can_capture_ = true;
+    return true;
+  }
+
+  void destroy_shm_targets() {
+    if (!initialized()) return;
+    for (int i = 0; i < kFramesInFlight; ++i) {
+      ctx().destroy(shm_colors_[i]);
+      ctx().destroy(shm_readback_[i]);
+    }
+    if (shm_image_) {
+      Display* dpy = glfwGetX11Display();
+      XSync(dpy, False);  // the server is done with the segment
+      XShmDetach(dpy, &shm_info_);
+      XSync(dpy, False);
+      shmdt(shm_info_.shmaddr);
+      shm_image_->data = nullptr;
+      XDestroyImage(shm_image_);
+      shm_image_ = nullptr;
+      XFreeGC(dpy, shm_gc_);
+    }
+  }
+
+  // Resizes the shm targets to the window's framebuffer; false when minimised.
+  bool recreate_shm() {
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    if (fw <= 0 || fh <= 0) return false;
+    finish();
+    extent_ = {static_cast<std::uint32_t>(fw), static_cast<std::uint32_t>(fh)};
+    create_depth_images();
+    resized_ = false;
+    if (!create_shm_targets()) throw std::runtime_error("cannot recreate the MIT-SHM window image");
+    return true;
   }
 
   // Releases whatever exists, in order: swapchain objects, surface (before its instance), the
@@ -82,6 +203,7 @@ class WindowRenderer final : public RendererBase {
   void release(VkContext* local) {
     if (initialized()) {
       finish();
+      destroy_shm_targets();
       destroy_swapchain_images();
       if (swapchain_) vkDestroySwapchainKHR(device(), swapchain_, nullptr);
       for (auto& s : acquired_)
@@ -120,6 +242,7 @@ class WindowRenderer final : public RendererBase {
   }
 
   bool should_close() const override { return glfwWindowShouldClose(window_); }
+  bool presents_through_shm() const override { return shm_; }
 
   void resize(std::uint32_t width, std::uint32_t height) override {
     glfwSetWindowSize(window_, static_cast<int>(width), static_cast<int>(height));
@@ -131,6 +254,12 @@ class WindowRenderer final : public RendererBase {
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window_, &fw, &fh);
     if (fw == 0 || fh == 0) return std::nullopt;  // minimised
+    if (shm_) {
+      if ((resized_ || static_cast<std::uint32_t>(fw) != extent_.width ||
+           static_cast<std::uint32_t>(fh) != extent_.height) && !recreate_shm())
+        return std::nullopt;
+      return TargetImage{shm_colors_[slot].image, shm_colors_[slot].view, static_cast<std::uint32_t>(slot)};
+    }
     if (!swapchain_ || resized_ || static_cast<std::uint32_t>(fw) != extent_.width ||
         static_cast<std::uint32_t>(fh) != extent_.height) {
       if (!recreate()) return std::nullopt;
@@ -146,8 +275,10 @@ class WindowRenderer final : public RendererBase {
     return TargetImage{images_[index], views_[index], index};
   }
 
-  VkSemaphore wait_semaphore(int slot) override { return acquired_[slot]; }
-  VkSemaphore signal_semaphore(const TargetImage& image) override { return rendered_[image.index]; }
+  VkSemaphore wait_semaphore(int slot) override { return shm_ ? VK_NULL_HANDLE : acquired_[slot]; }
+  VkSemaphore signal_semaphore(const TargetImage& image) override {
+    return shm_ ? VK_NULL_HANDLE : rendered_[image.index];
+  }
 
   void begin_target(VkCommandBuffer cmd, int slot, const TargetImage& image) override {
     transition(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
@@ -157,6 +288,10 @@ class WindowRenderer final : public RendererBase {
 
   void end_target(VkCommandBuffer cmd, int slot, const TargetImage& image) override {
     capturing_ = capture_requested_ && can_capture_;
+    if (shm_) {
+      copy_to_buffer(cmd, image.image, shm_readback_[slot]);
+      return;
+    }
     if (!capturing_) {
       transition(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                  VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -191,7 +326,64 @@ class WindowRenderer final : public RendererBase {
                VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_COPY_BIT, 0, VK_PIPELINE_STAGE_2_NONE, 0);
   }
 
+  // Copies the colour image (COLOR_ATTACHMENT_OPTIMAL) into `buffer` for the host.
+  void copy_to_buffer(VkCommandBuffer cmd, VkImage image, const Buffer& buffer) {
+    transition(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent_.width, extent_.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer.buffer, 1, &region);
+    VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    b.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.buffer = buffer.buffer;
+    b.size = VK_WHOLE_SIZE;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.bufferMemoryBarrierCount = 1;
+    dep.pBufferMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+  }
+
+  // MIT-SHM present: waits for this frame, copies it into the shared XImage (after the server
+  // has finished reading the previous one) and hands it to the server.
+  void present_shm(int slot) {
+    vk_check(vkWaitForFences(device(), 1, &fences_[slot], VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    Display* dpy = glfwGetX11Display();
+    XSync(dpy, False);  // the previous XShmPutImage has been executed: the segment is free
+    const auto* src = static_cast<const std::uint8_t*>(shm_readback_[slot].mapped);
+    const std::size_t row = std::size_t(extent_.width) * 4;
+    for (std::uint32_t y = 0; y < extent_.height; ++y)
+      std::memcpy(shm_image_->data + std::size_t(y) * shm_image_->bytes_per_line, src + y * row, row);
+    XShmPutImage(dpy, glfwGetX11Window(window_), shm_gc_, shm_image_, 0, 0, 0, 0, extent_.width, extent_.height,
+                 False);
+    XFlush(dpy);
+    if (capturing_) keep_capture(src);
+  }
+
+  void keep_capture(const std::uint8_t* src) {
+    captured_.width = extent_.width;
+    captured_.height = extent_.height;
+    captured_.pixels.resize(std::size_t(extent_.width) * extent_.height * 4);
+    const bool bgra = color_format_ == VK_FORMAT_B8G8R8A8_UNORM || color_format_ == VK_FORMAT_B8G8R8A8_SRGB;
+    for (std::size_t i = 0; i < captured_.pixels.size(); i += 4) {
+      captured_.pixels[i + 0] = src[i + (bgra ? 2 : 0)];
+      captured_.pixels[i + 1] = src[i + 1];
+      captured_.pixels[i + 2] = src[i + (bgra ? 0 : 2)];
+      captured_.pixels[i + 3] = 255;
+    }
+    capture_requested_ = capturing_ = false;
+  }
+
   void after_submit(int slot, const TargetImage& image) override {
+    if (shm_) {
+      present_shm(slot);
+      return;
+    }
     if (capturing_) {
       // Rare (screenshots): wait for this frame and keep its pixels as RGBA.
       vk_check(vkWaitForFences(device(), 1, &fences_[slot], VK_TRUE, UINT64_MAX), "vkWaitForFences");
@@ -362,6 +554,12 @@ class WindowRenderer final : public RendererBase {
   std::vector<VkSemaphore> rendered_;
   std::array<VkSemaphore, kFramesInFlight> acquired_{};
   bool resized_ = false, can_capture_ = false, capture_requested_ = false, capturing_ = false;
+  bool shm_ = false;  // MIT-SHM presentation instead of the swapchain
+  XShmSegmentInfo shm_info_{};
+  XImage* shm_image_ = nullptr;
+  GC shm_gc_{};
+  std::array<Image, kFramesInFlight> shm_colors_{};
+  std::array<Buffer, kFramesInFlight> shm_readback_{};
   Buffer capture_;
   RgbaImage captured_;
   std::vector<Key> keys_;

@@ -13,7 +13,7 @@ find_program(BONELESS_XVFB_RUN xvfb-run)
 if(BONELESS_XVFB_RUN)
   add_test(NAME runtime_window_test
            COMMAND ${BONELESS_XVFB_RUN} -a -s "-screen 0 1280x720x24 -nolisten tcp"
-                   $<TARGET_FILE:runtime_window_test> --gtest_filter=Window.*)
+                   $<TARGET_FILE:runtime_window_test> --gtest_filter=Window*)
   set_tests_properties(runtime_window_test PROPERTIES LABELS window TIMEOUT 120
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

@@ -1,5 +1,5 @@
 // The window target under a real X server (CI: xvfb-run): opens, presents 100 frames through
-// the swapchain, is resized, gives a non-empty screenshot, runs the player, closes cleanly,
+// the swapchain and through MIT-SHM (what auto picks for lavapipe under Xvfb), is resized, gives a non-empty screenshot, runs the player, closes cleanly,
 // all with zero validation errors and warnings.
 #include <gtest/gtest.h>
 
@@ -26,13 +26,18 @@ std::unique_ptr<Renderer> open_window(std::uint32_t w, std::uint32_t h, const Re
   return Renderer::create(RenderTarget::kWindow, w, h, o);
 }
 
-TEST(Window, PresentsResizesScreenshotsAndCloses) {
+class WindowPresentTest : public ::testing::TestWithParam<WindowPresent> {};
+
+TEST_P(WindowPresentTest, PresentsResizesScreenshotsAndCloses) {
   RendererOptions o;
   o.validation = true;
   o.vsync = false;
+  o.present = GetParam();
   std::string why;
   auto r = open_window(320, 240, o, why);
   if (!r) GTEST_SKIP() << why;
+  // Xvfb has MIT-SHM and a 24-bit visual: the shared-memory path must not fall back there.
+  EXPECT_EQ(r->presents_through_shm(), GetParam() == WindowPresent::kShm);
   const Mesh mesh = make_icosphere(3);
   r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
   Camera cam = Camera::framing(bounding_box(mesh.positions));
@@ -72,6 +77,11 @@ TEST(Window, PresentsResizesScreenshotsAndCloses) {
   EXPECT_EQ(r->validation_warnings(), 0u);
   r.reset();  // closes the window, destroys the swapchain and device
 }
+
+INSTANTIATE_TEST_SUITE_P(Window, WindowPresentTest, ::testing::Values(WindowPresent::kSwapchain, WindowPresent::kShm),
+                         [](const ::testing::TestParamInfo<WindowPresent>& i) {
+                           return i.param == WindowPresent::kShm ? std::string("Shm") : std::string("Swapchain");
+                         });
 
 TEST(Window, PlayerRunsInTheWindow) {
   RendererOptions o;
