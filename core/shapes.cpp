@@ -26,30 +26,39 @@ Mesh make_icosphere(int subdivisions, float radius) {
                         {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
                         {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
   for (Vec3f& p : v) p.normalize();
-  for (int s = 0; s < subdivisions; ++s) {
-    std::unordered_map<std::uint64_t, std::uint32_t> mid;
-    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-      std::uint64_t key = std::uint64_t(std::min(a, b)) << 32 | std::max(a, b);
-      auto [it, inserted] = mid.try_emplace(key, static_cast<std::uint32_t>(v.size()));
-      if (inserted) v.push_back((v[a] + v[b]).normalized());
-      return it->second;
-    };
-    std::vector<Tri> g;
-    g.reserve(f.size() * 4);
-    for (const Tri& tri : f) {
-      std::uint32_t ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-      g.push_back({tri[0], ab, ca});
-      g.push_back({tri[1], bc, ab});
-      g.push_back({tri[2], ca, bc});
-      g.push_back({ab, bc, ca});
-    }
-    f.swap(g);
-  }
   Mesh m;
-  m.positions.reserve(v.size());
-  for (const Vec3f& p : v) m.positions.push_back(p * radius);
+  m.positions = std::move(v);
   m.triangles = std::move(f);
+  for (int s = 0; s < subdivisions; ++s) {
+    m = subdivide_midpoint(m);
+    for (Vec3f& p : m.positions) p.normalize();
+  }
+  for (Vec3f& p : m.positions) p *= radius;
   return m;
+}
+
+// ---------------------------------------------------------------- subdivision
+Mesh subdivide_midpoint(const Mesh& mesh) {
+  Mesh out;
+  out.positions = mesh.positions;
+  out.positions.reserve(mesh.positions.size() + 3 * mesh.triangles.size() / 2 + 3);
+  std::unordered_map<std::uint64_t, std::uint32_t> mid;
+  mid.reserve(3 * mesh.triangles.size() / 2 + 3);
+  auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint64_t key = std::uint64_t(std::min(a, b)) << 32 | std::max(a, b);
+    auto [it, inserted] = mid.try_emplace(key, static_cast<std::uint32_t>(out.positions.size()));
+    if (inserted) out.positions.push_back(0.5f * (mesh.positions[a] + mesh.positions[b]));
+    return it->second;
+  };
+  out.triangles.reserve(mesh.triangles.size() * 4);
+  for (const Tri& tri : mesh.triangles) {
+    const std::uint32_t ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
+    out.triangles.push_back({tri[0], ab, ca});
+    out.triangles.push_back({tri[1], bc, ab});
+    out.triangles.push_back({tri[2], ca, bc});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------- capsule

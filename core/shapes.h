@@ -9,6 +9,11 @@ namespace boneless {
 // Icosahedron subdivided `subdivisions` times, projected to a sphere: 10*4^s + 2 vertices.
 Mesh make_icosphere(int subdivisions, float radius = 1.0f);
 
+// 1-to-4 midpoint subdivision: every edge gets its midpoint (shared by the triangles on it),
+// every triangle becomes four with the same orientation. The original vertices keep their ids
+// (midpoints are appended), so marker vertex ids stay valid. Positions and triangles only.
+Mesh subdivide_midpoint(const Mesh& mesh);
+
 // Cylinder along +y from y=0 to y=height with `segments` around and `rings` along its
 // length, closed by hemispherical caps of `cap_rings` rings (cap_rings = 0: flat caps).
 Mesh make_capsule(float radius, float height, int segments, int rings, int cap_rings);

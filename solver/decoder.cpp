@@ -125,44 +125,53 @@ const EncodedSet& Decoder::full_encoding() {
     // Colours for Gauss-Seidel: every hierarchy level is an independent set of the full mesh
     // too (collapses never remove an edge between two surviving vertices, so two vertices
     // adjacent here would have been adjacent when their level was removed). Coarsest first,
-    // as in the decode; the free base vertices, which may touch each other, go first and serially.
+    // as in the decode; the base vertices (markers included: a freed marker relaxes), which may
+    // touch each other, go first and serially. Each colour keeps its own compact copy of the
+    // encodings so a sweep streams through memory.
     const Hierarchy& h = rig_->hierarchy;
-    std::vector<std::uint8_t> is_marker(h.vertex_count, 0);
-    for (std::uint32_t m : h.markers) is_marker[m] = 1;
-    relax_groups_.clear();
-    relax_groups_.emplace_back();
-    for (std::uint32_t v : h.base)
-      if (!is_marker[v]) relax_groups_.back().push_back(v);
-    for (std::size_t l = h.levels.size(); l-- > 0;) {
-      relax_groups_.emplace_back(h.levels[l].vertices);
-      std::sort(relax_groups_.back().begin(), relax_groups_.back().end());
+    std::vector<std::vector<std::uint32_t>> groups{h.base};
+    for (std::size_t l = h.levels.size(); l-- > 0;) groups.push_back(h.levels[l].vertices);
+    relax_sets_.clear();
+    for (std::vector<std::uint32_t>& group : groups) {
+      std::sort(group.begin(), group.end());
+      RelaxSet rs;
+      for (std::uint32_t v : group) {
+        if (f.kinds[v] == EncodingKind::kNone) continue;
+        const VertexEncoding enc{f.kinds[v],
+                                 std::vector<float>(f.weights.begin() + f.offsets[v], f.weights.begin() + f.offsets[v + 1]),
+                                 f.coef[v]};
+        rs.set.push(v, std::span<const std::uint32_t>(f.ring.data() + f.offsets[v], f.valence(v)), enc);
+        rs.weight.push_back(relax_weight_[v]);
+      }
+      relax_sets_.push_back(std::move(rs));
     }
   }
   return *full_;
 }
 
 void Decoder::relax(int sweeps) {
-  const EncodedSet& full = full_encoding();  // entry v encodes vertex v
+  full_encoding();
   const double omega = settings_.relax_damping;
   for (int s = 0; s < sweeps; ++s) {
-    for (std::size_t g = 0; g < relax_groups_.size(); ++g) {
-      const std::vector<std::uint32_t>& group = relax_groups_[g];
-      // In place: a group never reads its own vertices (the base group runs serially).
+    for (std::size_t g = 0; g < relax_sets_.size(); ++g) {
+      const EncodedSet& set = relax_sets_[g].set;
+      const std::vector<float>& weight = relax_sets_[g].weight;
+      // In place: a colour never reads its own vertices (the base colour runs serially).
       auto body = [&](std::size_t b, std::size_t e) {
         Vec3d* pos = x_.data();
-        for (std::size_t i = b; i < e; ++i) {
-          const std::uint32_t v = group[i];
-          if (vertex_fixed_[v] || full.kinds[v] == EncodingKind::kNone) continue;
-          const std::uint32_t o = full.offsets[v];
-          const Vec3d f = decode_vertex_indexed(full.kinds[v], full.weights.data() + o, full.coef[v],
-                                                full.ring.data() + o, full.offsets[v + 1] - o, pos);
-          pos[v] += (omega * double(relax_weight_[v])) * (f - pos[v]);
+        for (std::size_t k = b; k < e; ++k) {
+          const std::uint32_t v = set.vertices[k];
+          if (vertex_fixed_[v]) continue;
+          const std::uint32_t o = set.offsets[k];
+          const Vec3d f = decode_vertex_indexed(set.kinds[k], set.weights.data() + o, set.coef[k], set.ring.data() + o,
+                                                set.offsets[k + 1] - o, pos);
+          pos[v] += (omega * double(weight[k])) * (f - pos[v]);
         }
       };
-      if (pool_ && g > 0 && group.size() >= 512)
-        pool_->parallel_for(group.size(), 256, body);
+      if (pool_ && g > 0 && set.size() >= 512)
+        pool_->parallel_for(set.size(), 256, body);
       else
-        body(0, group.size());
+        body(0, set.size());
     }
   }
 }

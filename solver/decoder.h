@@ -86,7 +86,11 @@ class Decoder {
   std::unique_ptr<GaussNewtonSolver> gn_;
   std::unique_ptr<EncodedSet> full_;
   std::vector<float> relax_weight_;  // per full-resolution entry: 1 / max(1, sensitivity)
-  std::vector<std::vector<std::uint32_t>> relax_groups_;  // Gauss-Seidel colours (see full_encoding)
+  struct RelaxSet {
+    EncodedSet set;             // full-resolution encodings of one colour, by vertex id
+    std::vector<float> weight;  // relax weight per entry
+  };
+  std::vector<RelaxSet> relax_sets_;  // Gauss-Seidel colours (see full_encoding)
   std::vector<Vec3d> x_, last_good_, trial_;
   std::vector<std::uint8_t> vertex_fixed_;  // per welded vertex, this frame
   std::vector<std::vector<std::uint32_t>> base_nearest_;  // per base vertex: markers by rest distance

@@ -1,11 +1,55 @@
 // Rig bake: weld the file mesh, map the markers, build the mean-value hierarchy (chapter 6).
 #include "solver/rig.h"
 
+#include <algorithm>
+#include <numeric>
 #include <set>
 
 #include "core/error.h"
 
 namespace boneless::solver {
+namespace {
+
+// Interleaves the low 21 bits of x, y, z (Morton / Z-order code).
+std::uint64_t morton3(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+  auto spread = [](std::uint64_t v) {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  return spread(x) | spread(y) << 1 | spread(z) << 2;
+}
+
+// Renumbers the welded vertices along a Z-order curve of their positions. The solver's per-frame
+// passes read each vertex's ring: with neighbours close in memory they run from cache, and the
+// threads of a level write disjoint stretches (file order, e.g. midpoints appended by a
+// subdivision, made a 100K decode 2x slower and stopped it scaling to two threads).
+// Deterministic: ties keep the weld's order.
+void order_welded_spatially(Rig& rig) {
+  const std::size_t n = rig.welded_positions.size();
+  if (n < 2) return;
+  const BoundingBox box = bounding_box(rig.mesh.positions);
+  const Vec3f ext = box.max - box.min;
+  const float scale = float((1u << 21) - 1) / std::max({ext.x(), ext.y(), ext.z(), 1e-30f});
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t w = 0; w < n; ++w) {
+    const Vec3f q = ((rig.welded_positions[w].cast<float>() - box.min) * scale).cwiseMax(0.0f).cwiseMin(float((1u << 21) - 1));
+    code[w] = morton3(std::uint32_t(q.x()), std::uint32_t(q.y()), std::uint32_t(q.z()));
+  }
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });
+  std::vector<std::uint32_t> rank(n);
+  for (std::uint32_t i = 0; i < n; ++i) rank[order[i]] = i;
+  for (std::uint32_t& w : rig.file_to_welded) w = rank[w];
+  rig.derive();
+}
+
+}  // namespace
 
 void Rig::derive() {
   const std::size_t nf = mesh.vertex_count();
@@ -38,6 +82,7 @@ Rig bake_rig(const Mesh& mesh, std::span<const MarkerBinding> markers, const Bak
   rig.file_to_welded = welded.map.file_to_welded;
   rig.opt_fraction = options.opt_fraction;
   rig.derive();
+  order_welded_spatially(rig);
   std::set<std::string> names;
   std::vector<std::string> owner(rig.welded_positions.size());
   std::vector<std::uint32_t> welded_markers;

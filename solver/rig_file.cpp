@@ -242,18 +242,21 @@ void read_weld_section(Reader& r, Rig& rig) {
     return;
   }
   r.get_array(rig.file_to_welded, nv, "weld map");
-  std::uint32_t next = 0;
-  std::vector<std::uint32_t> first;
+  // The welded ids are any numbering 0..count-1 (the bake orders them spatially), every id used,
+  // and only vertices at the same position share one.
+  std::vector<std::uint32_t> first(nv, kInvalidIndex);
+  std::uint32_t count = 0;
   for (std::uint32_t i = 0; i < nv; ++i) {
     const std::uint32_t w = rig.file_to_welded[i];
-    if (w > next) r.fail("weld map is not in first-occurrence order");
-    if (w == next) {
-      ++next;
-      first.push_back(i);
-    } else if (rig.mesh.positions[first[w]] != rig.mesh.positions[i]) {
+    if (w >= nv) r.fail("weld map entry " + std::to_string(i) + " out of range");
+    count = std::max(count, w + 1);
+    if (first[w] == kInvalidIndex)
+      first[w] = i;
+    else if (rig.mesh.positions[first[w]] != rig.mesh.positions[i])
       r.fail("weld map merges vertices at different positions");
-    }
   }
+  for (std::uint32_t w = 0; w < count; ++w)
+    if (first[w] == kInvalidIndex) r.fail("weld map skips welded vertex " + std::to_string(w));
 }
 
 void read_marker_section(Reader& r, Rig& rig) {

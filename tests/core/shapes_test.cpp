@@ -38,6 +38,25 @@ TEST(Shapes, Icosphere) {
   }
 }
 
+TEST(Shapes, MidpointSubdivisionKeepsTopologyVolumeAndVertexIds) {
+  const Mesh base = make_capsule(0.5f, 2.0f, 12, 4, 3);
+  const Mesh m = subdivide_midpoint(base);
+  // V' = V + E, F' = 4F; for a closed mesh E = 3F / 2.
+  EXPECT_EQ(m.triangle_count(), 4 * base.triangle_count());
+  EXPECT_EQ(m.vertex_count(), base.vertex_count() + 3 * base.triangle_count() / 2);
+  expect_closed_genus0(m);
+  // The surface is the same piecewise-linear surface: volume and original vertices unchanged.
+  EXPECT_NEAR(signed_volume(m), signed_volume(base), 1e-5 * signed_volume(base));
+  for (std::size_t v = 0; v < base.vertex_count(); ++v) EXPECT_EQ(m.positions[v], base.positions[v]);
+  // An open mesh: boundary edges are split too, the boundary loop doubles its vertex count.
+  Mesh open = base;
+  open.triangles.pop_back();
+  const Mesh o = subdivide_midpoint(open);
+  HalfedgeMesh he(o.vertex_count(), o.triangles);
+  EXPECT_EQ(he.report().boundary_loops, 1u);
+  EXPECT_TRUE(he.report().is_manifold());
+}
+
 TEST(Shapes, Capsule) {
   for (int caps : {0, 1, 4}) {
     Mesh m = make_capsule(0.5f, 2.0f, 16, 6, caps);

@@ -110,7 +110,21 @@ TEST(RigFile, ValidationCatchesBadContentWithValidChecksums) {
   EXPECT_THROW(parse_rig(serialize_rig(rig2), "bad.rig"), InputError);
   Rig rig3 = small_rig();
   rig3.hierarchy.levels[0].weights[0] = NAN;
-  if (rig3.hierarchy.levels[0].kinds[0] == EncodingKind::kInterior) EXPECT_THROW(parse_rig(serialize_rig(rig3), "bad.rig"), InputError);
+  if (rig3.hierarchy.levels[0].kinds[0] == EncodingKind::kInterior) {
+    EXPECT_THROW(parse_rig(serialize_rig(rig3), "bad.rig"), InputError);
+  }
+  // Weld maps: two distinct positions on one welded vertex, an id out of range, an id skipped.
+  Rig rig4 = small_rig();
+  ASSERT_GT(rig4.file_to_welded.size(), 2u);
+  rig4.file_to_welded[1] = rig4.file_to_welded[0];
+  EXPECT_THROW(parse_rig(serialize_rig(rig4), "bad.rig"), InputError);
+  Rig rig5 = small_rig();
+  rig5.file_to_welded[0] = std::uint32_t(rig5.file_to_welded.size());
+  EXPECT_THROW(parse_rig(serialize_rig(rig5), "bad.rig"), InputError);
+  Rig rig6 = small_rig();
+  for (std::uint32_t& w : rig6.file_to_welded)
+    if (w == 0) w = 1;  // welded vertex 0 no longer used (and 1 merges two positions)
+  EXPECT_THROW(parse_rig(serialize_rig(rig6), "bad.rig"), InputError);
   EXPECT_THROW(load_rig("/nonexistent/boneless.rig"), InputError);
 }
 
