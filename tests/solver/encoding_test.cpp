@@ -100,7 +100,7 @@ TEST(Encoding, DegenerateRingsAreNotEncodedAndDecodeFinite) {
   EXPECT_TRUE(decode_vertex(enc.kind, enc.weights, enc.coef, collapsed).allFinite());
 }
 
-TEST(Encoding, JacobianMatchesFiniteDifferences) {
+TEST(Encoding, JacobianMatchesFiniteDifferencesAndRingGradientIsMinusJTransposeR) {
   std::mt19937 rng(11);
   for (bool boundary : {false, true}) {
     for (int trial = 0; trial < 40; ++trial) {
@@ -128,36 +128,18 @@ TEST(Encoding, JacobianMatchesFiniteDifferences) {
           EXPECT_LT((fd - jac[j].col(a)).norm(), 1e-6 * (1.0 + fd.norm()))
               << "boundary=" << boundary << " m=" << m << " j=" << j << " axis=" << a;
         }
-    }
-  }
-}
-
-TEST(Encoding, RingGradientIsJacobianTransposeTimesResidual) {
-  std::mt19937 rng(12);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
-  for (bool boundary : {false, true}) {
-    for (int trial = 0; trial < 40; ++trial) {
-      const int m = 3 + trial % 8;
-      RingCase c = random_ring(rng, m, boundary);
-      const VertexEncoding enc = encode_vertex(c.vertex, c.ring, boundary);
-      ASSERT_NE(enc.kind, EncodingKind::kNone);
-      std::vector<Vec3d> q = c.ring;
-      const Mat3d r = random_rotation(rng);
-      for (Vec3d& p : q) p = r * p + Vec3d(u(rng), u(rng), u(rng));
+      // The Gauss-Newton step's closed-form gradient is -J^T r, without forming J.
       const Vec3d x = c.vertex + Vec3d(u(rng), u(rng), u(rng));
-      std::vector<Mat3d> jac(m);
-      const Vec3d f = decode_vertex_jacobian(enc.kind, enc.weights, enc.coef, q, jac);
       std::vector<std::uint32_t> ids(m);
       for (int k = 0; k < m; ++k) ids[k] = std::uint32_t(k);
       std::vector<Vec3d> grad(m);
       const std::vector<float> w = boundary ? std::vector<float>(m, 0.0f) : enc.weights;
-      const Vec3d res = residual_and_ring_gradient_indexed(enc.kind, w.data(), enc.coef, ids.data(),
-                                                           std::uint32_t(m), q.data(), x, grad.data());
-      EXPECT_LT((res - (x - f)).norm(), 1e-12);
+      const Vec3d res = residual_and_ring_gradient_indexed(enc.kind, w.data(), enc.coef, ids.data(), std::uint32_t(m),
+                                                           q.data(), x, grad.data());
+      EXPECT_LT((res - (x - f0)).norm(), 1e-12);
       for (int k = 0; k < m; ++k) {
-        const Vec3d expected = -(jac[k].transpose() * (x - f));
-        EXPECT_LT((grad[k] - expected).norm(), 1e-10 * (1.0 + expected.norm()))
-            << "boundary=" << boundary << " m=" << m << " k=" << k;
+        const Vec3d expected = -(jac[k].transpose() * (x - f0));
+        EXPECT_LT((grad[k] - expected).norm(), 1e-10 * (1.0 + expected.norm())) << "boundary=" << boundary << " k=" << k;
       }
     }
   }
