@@ -1,5 +1,7 @@
 #include "cli/playback.h"
 
+#include <malloc.h>
+
 #include <charconv>
 #include <cstdio>
 #include <thread>
@@ -57,6 +59,13 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
 
 PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) {
   const solver::Rig& rig = source.rig();
+  // lavapipe allocates and frees multi-megabyte blocks every frame (vertex and binning storage);
+  // with glibc's default dynamic thresholds those often go back to the kernel and come back as
+  // fresh zeroed pages, one page fault per 4 KiB: on 2 cores some runs spent 2 s of 6 in the
+  // kernel and dropped to 6 fps. Fixed thresholds keep the memory in the process (measured:
+  // 50K character, 1280x720, 28 fps in every run instead of 6-28).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 
   runtime::RendererOptions ro;
   ro.vsync = request.vsync;

@@ -224,6 +224,9 @@ PlaybackSummary Player::run() {
       camera = Camera::framing(bounding_box(current.positions), 0.5f, 0.3f);
       framed = true;
     }
+    // The first frames pay for lavapipe compiling its shader variants (a few hundred ms): the
+    // schedule starts after them instead of running behind from the first frame on.
+    if (options_.real_time && shown_ < options_.warmup_frames) rebase_ = true;
     if (rebase_) {
       play_start = Clock::now();
       base_frame = frame;

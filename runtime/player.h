@@ -28,7 +28,8 @@ struct PlayerOptions {
   std::size_t end_frame = std::numeric_limits<std::size_t>::max();  // exclusive; clamped to the clip
   std::size_t max_frames = 0;  // stop after this many frames shown (0: no limit)
   bool overlay = true;         // statistics text on screen
-  std::size_t warmup_frames = 5;  // left out of the summary's timing statistics
+  std::size_t warmup_frames = 10;  // left out of the summary's timing statistics and
+                                  // dropped_after_warmup; real time: the schedule starts after them
   std::optional<Camera> camera;   // default: framed on the source's bounds
   // Called after each frame is drawn with its pixels (offscreen read-back): video / PNG output.
   std::function<void(std::size_t frame, const RgbaImage& pixels)> on_frame;
