@@ -413,9 +413,18 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
     c.iterations = c_iterations;
     c.score = score;
     c.rms = std::sqrt(ss / double(dist.size()));
-    for (auto [l, r] : pairs) c.sides_correct += (sim.apply(x[l]) - sim.apply(x[r])).dot(mesh_left) > 0;
-    // A candidate with most left markers on the mesh's left beats any that has them mirrored.
-    const bool sided = pairs.empty() || 2 * c.sides_correct > pairs.size();
+    // A candidate whose left markers lie to the mesh's left beats any that has them mirrored or
+    // turned sideways: the summed left-minus-right direction must be within 45 degrees of the
+    // mesh's left. A majority vote alone accepted a quarter turn when the clip's arms were in a
+    // different pose (a T-posed BVH on an A-posed mesh put the hands on the face and the back).
+    Vec3d side_dir = Vec3d::Zero();
+    for (auto [l, r] : pairs) {
+      const Vec3d lr = sim.r * (x[l] - x[r]);
+      c.sides_correct += lr.dot(mesh_left) > 0;
+      side_dir += lr - lr.dot(up) * up;
+    }
+    const bool sided = pairs.empty() || (2 * c.sides_correct > pairs.size() && side_dir.norm() > 0 &&
+                                         side_dir.normalized().dot(mesh_left) > std::cos(std::numbers::pi / 4));
     if ((sided && !best_sided) || (sided == best_sided && c.score < best.score - 1e-12 * res.height * res.height)) {
       best = c;
       best_sided = sided;

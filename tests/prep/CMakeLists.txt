@@ -8,3 +8,4 @@ boneless_test(NAME prep_marker_mapping_test SOURCES marker_mapping_test.cpp LIBS
 boneless_test(NAME prep_preview_test SOURCES preview_test.cpp LIBS boneless::prep)
 boneless_test(NAME prep_mapping_playback_real_test SOURCES mapping_playback_real_test.cpp LIBS boneless::prep boneless::mocap_io LABELS real)
 boneless_test(NAME prep_fold_count_test SOURCES fold_count_test.cpp LIBS boneless::prep)
+boneless_test(NAME prep_bvh_mapping_real_test SOURCES bvh_mapping_real_test.cpp LIBS boneless::prep boneless::mocap_io LABELS real)

@@ -26,30 +26,10 @@
 #include "solver/decoder.h"
 #include "solver/rig.h"
 #include "support/test_data.h"
+#include "tests/prep/makehuman_body.h"
 
 namespace boneless::prep {
 namespace {
-
-// The body group of the MakeHuman mesh as its own mesh (helper geometry left out).
-Mesh body_of(const Mesh& m) {
-  std::uint32_t label = kInvalidIndex;
-  for (std::uint32_t l = 0; l < m.label_names.size(); ++l)
-    if (m.label_names[l] == "body") label = l;
-  Mesh out;
-  if (label == kInvalidIndex) return out;
-  std::vector<std::uint32_t> remap(m.vertex_count(), kInvalidIndex);
-  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
-    if (m.face_labels.empty() || m.face_labels[f] != label) continue;
-    Tri t;
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t& r = remap[m.triangles[f][k]];
-      if (r == kInvalidIndex) r = std::uint32_t(out.positions.size()), out.positions.push_back(m.positions[m.triangles[f][k]]);
-      t[k] = r;
-    }
-    out.triangles.push_back(t);
-  }
-  return out;
-}
 
 struct Scene {
   Mesh body;
@@ -61,7 +41,7 @@ struct Scene {
 
 Scene make_scene() {
   Scene s;
-  s.body = body_of(read_mesh(test::data_file("human/makehuman_base.obj")));
+  s.body = test::makehuman_body(read_mesh(test::data_file("human/makehuman_base.obj")));
   s.stream = mocap::open_marker_stream(test::data_file("c3d/cmu/85_02.c3d"));
   MappingOptions mo;
   mo.markers_up = mocap::detect_up_axis(*s.stream).vector().cast<float>();

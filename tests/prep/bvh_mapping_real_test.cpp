@@ -1,0 +1,63 @@
+// Real data (label `real`): the CMU/cgspeed walk.bvh, whose first frame is a T-pose, mapped onto
+// the A-posed MakeHuman body (as `boneless map` does for BVH: joints are interior points, first
+// frame, up axis detected). The arms differ in pose, so the fit must take its heading from the
+// left/right joint pairs: a quarter turn had put the left hand's joints on the face and the right
+// arm's on the back. Every left arm joint must land on the mesh's left, every right one on its
+// right, and the spine and head near the surface. Known weakness, not asserted: the clip stands
+// with its feet together, the mesh with them apart, and the nearest-vertex snap puts both legs'
+// joints on one leg (2026-12-13); a side-aware snap or a rest-pose fit would be needed.
+#include <gtest/gtest.h>
+
+#include "core/mesh_io.h"
+#include "mocap_io/marker_stream.h"
+#include "mocap_io/retarget.h"
+#include "prep/marker_mapping.h"
+#include "support/test_data.h"
+#include "tests/prep/makehuman_body.h"
+
+namespace boneless::prep {
+namespace {
+
+TEST(BvhMappingReal, TPoseWalkMapsLeftJointsToTheLeftOfAnAPosedBody) {
+  BONELESS_REQUIRE_DATA("bvh/cmu-cgspeed/walk.bvh");
+  BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
+  // As `boneless map` does: the whole file, mapped onto its 'body' face group.
+  const Mesh mesh = read_mesh(test::data_file("human/makehuman_base.obj"));
+  const Mesh body = test::makehuman_body(mesh);  // for the side test (same vertices as the group)
+  ASSERT_GT(body.vertex_count(), 10000u);
+  auto stream = mocap::open_marker_stream(test::data_file("bvh/cmu-cgspeed/walk.bvh"));
+  MappingOptions mo;
+  mo.interior_points = true;
+  mo.target_label = "body";
+  mo.markers_up = mocap::detect_up_axis(*stream).vector().cast<float>();
+  const mocap::MarkerFrame first = stream->read(0);
+  const MappingResult map = map_markers(mesh, stream->labels(), first.positions, first.valid, mo);
+  ASSERT_EQ(map.markers.size(), 31u);
+  EXPECT_GT(map.side_pairs, 10u);
+  EXPECT_GT(2 * map.side_pairs_correct, map.side_pairs);  // hip joints coincide; see the header for the legs
+
+  // The mesh's left is +X (MakeHuman faces +Z with +Y up); its midline is the centre of the box.
+  const BoundingBox box = bounding_box(body.positions);
+  const float mid = box.center().x();
+  const float height = box.max.y() - box.min.y();
+  std::size_t arm_joints = 0;
+  for (const MappedMarker& m : map.markers) {
+    ASSERT_TRUE(m.used) << m.name;
+    const std::string& n = m.name;
+    const bool arm = n.find("Arm") != std::string::npos || n.find("Hand") != std::string::npos ||
+                     n.find("Finger") != std::string::npos || n.find("Thumb") != std::string::npos;
+    const float x = mesh.positions[m.vertex].x() - mid;  // m.vertex is a file vertex id
+    if (arm) {
+      ++arm_joints;
+      const bool left = n.rfind("Left", 0) == 0 || n == "LThumb";
+      EXPECT_GT(left ? x : -x, 0.02f * height) << n << " landed on the wrong side (x " << x << ")";
+    }
+    const bool axial = n == "Hips" || n.find("Spine") != std::string::npos || n.find("Neck") != std::string::npos ||
+                       n == "Head" || n == "LowerBack";
+    if (axial) EXPECT_LT(m.distance, 0.05f * height) << n;
+  }
+  EXPECT_EQ(arm_joints, 12u);
+}
+
+}  // namespace
+}  // namespace boneless::prep
