@@ -20,10 +20,11 @@ inline void cpu_relax() {
 }
 }  // namespace
 
-ThreadPool::ThreadPool(unsigned threads) {
+ThreadPool::ThreadPool(unsigned threads)
+    : stripe_claimed_(kStripes * (threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads)) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   workers_.reserve(threads - 1);
-  for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+  for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -34,6 +35,23 @@ ThreadPool::~ThreadPool() {
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
+}
+
+void ThreadPool::run_stripes(std::size_t self) {
+  const std::size_t total = stripe_claimed_.size();
+  auto run = [&](std::size_t c) {
+    if (stripe_claimed_[c].exchange(1, std::memory_order_acq_rel) != 0) return;
+    try {
+      (*job_)(job_n_ * c / total, job_n_ * (c + 1) / total);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    chunks_done_.fetch_add(1, std::memory_order_release);
+  };
+  for (std::size_t c = self * kStripes; c < (self + 1) * kStripes; ++c) run(c);
+  for (std::size_t c = total; c-- > 0;)
+    if (c / kStripes != self) run(c);
 }
 
 void ThreadPool::run_chunks() {
@@ -53,7 +71,7 @@ void ThreadPool::run_chunks() {
   }
 }
 
-void ThreadPool::worker_loop() {
+void ThreadPool::worker_loop(unsigned index) {
   std::uint64_t seen = 0;
   for (;;) {
     std::uint64_t g = generation_.load(std::memory_order_acquire);
@@ -71,9 +89,48 @@ void ThreadPool::worker_loop() {
     // seq_cst pairs with the caller's close: either the caller sees this entry and waits for
     // it, or this worker sees the job closed and leaves it alone.
     entered_.fetch_add(1);
-    if (open_.load()) run_chunks();
+    if (open_.load()) {
+      if (affine_)
+        run_stripes(index);
+      else
+        run_chunks();
+    }
     entered_.fetch_sub(1);
   }
+}
+
+void ThreadPool::parallel_for_affine(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn) {
+  if (n == 0) return;
+  bool expected = false;
+  if (thread_count() == 1 || n < stripe_claimed_.size() || !busy_.compare_exchange_strong(expected, true)) {
+    fn(0, n);
+    return;
+  }
+  job_ = &fn;
+  job_n_ = n;
+  affine_ = true;
+  error_ = nullptr;
+  for (auto& c : stripe_claimed_) c.store(0, std::memory_order_relaxed);
+  chunks_done_.store(0, std::memory_order_relaxed);
+  open_.store(true);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+  }
+  wake_.notify_all();
+  run_stripes(0);
+  for (int spins = 0; chunks_done_.load(std::memory_order_acquire) != stripe_claimed_.size(); ++spins) {
+    if (spins < 2000) cpu_relax(); else std::this_thread::yield();
+  }
+  open_.store(false);
+  for (int spins = 0; entered_.load() != 0; ++spins) {
+    if (spins < 2000) cpu_relax(); else std::this_thread::yield();
+  }
+  affine_ = false;
+  job_ = nullptr;
+  std::exception_ptr error = error_;
+  busy_.store(false);
+  if (error) std::rethrow_exception(error);
 }
 
 void ThreadPool::parallel_for(std::size_t n, std::size_t grain,

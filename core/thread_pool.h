@@ -30,9 +30,20 @@ class ThreadPool {
   // parallel_for on the same pool (it would run inline, serially, which is still correct).
   void parallel_for(std::size_t n, std::size_t grain, const std::function<void(std::size_t, std::size_t)>& fn);
 
+  // Like parallel_for, but chunk ownership follows the index: [0, n) is cut into kStripes
+  // stripes per thread, thread p (the caller is 0) runs its own p-th share of the range first,
+  // in order, and then takes the stripes others have not started, from the far end. A loop that
+  // is run again and again over the same index space then keeps each stretch of memory in one
+  // core's cache (the solver's level replays write positions that the other core would
+  // otherwise hold, and writing another core's cache line costs far more than the arithmetic),
+  // while a late or descheduled worker only loses its stripes to the caller.
+  void parallel_for_affine(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn);
+  static constexpr std::size_t kStripes = 4;
+
  private:
-  void worker_loop();
+  void worker_loop(unsigned index);
   void run_chunks();
+  void run_stripes(std::size_t self);  // parallel_for_affine's share of thread `self`
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -45,6 +56,9 @@ class ThreadPool {
   const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
   std::size_t job_n_ = 0, job_grain_ = 1;
   std::atomic<std::size_t> next_chunk_{0};
+  // parallel_for_affine: one claim flag per stripe.
+  bool affine_ = false;
+  std::vector<std::atomic<std::uint8_t>> stripe_claimed_;
   std::atomic<std::size_t> chunks_done_{0};
   // A worker takes part only while the job is open; the caller closes it once every chunk is
   // done and then waits only for workers inside their entry check (never for a worker that

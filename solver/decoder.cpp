@@ -85,8 +85,14 @@ void Decoder::replay(const EncodedSet& level) {
                                                     level.ring.data() + o, level.offsets[k + 1] - o, pos);
     }
   };
+  run_split(n, body);
+}
+
+void Decoder::run_split(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+  // Entries are in vertex order (spatially coherent): thread p always starts on the p-th stretch,
+  // so each core keeps writing the positions it already holds (ThreadPool::parallel_for_affine).
   if (pool_ && n >= 512)
-    pool_->parallel_for(n, 256, body);
+    pool_->parallel_for_affine(n, body);
   else
     body(0, n);
 }
@@ -168,8 +174,8 @@ void Decoder::relax(int sweeps) {
           pos[v] += (omega * double(weight[k])) * (f - pos[v]);
         }
       };
-      if (pool_ && g > 0 && set.size() >= 512)
-        pool_->parallel_for(set.size(), 256, body);
+      if (g > 0)
+        run_split(set.size(), body);
       else
         body(0, set.size());
     }

@@ -5,6 +5,7 @@
 // levels are replayed to full resolution. Levels are dispatched on the thread pool.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -76,6 +77,7 @@ class Decoder {
 
  private:
   void replay(const EncodedSet& level);
+  void run_split(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
   void relax(int sweeps);
   const EncodedSet& full_encoding();
   void fall_back(const std::string& reason);

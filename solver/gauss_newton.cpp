@@ -25,8 +25,10 @@ void run_chunks(ThreadPool* pool, std::size_t n, const std::function<void(std::s
   auto body = [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) fn(c * kChunk, std::min(n, (c + 1) * kChunk));
   };
+  // Affine: the same chunks go to the same thread at every call, so the per-vertex arrays the
+  // iterations write stay in one core's cache.
   if (pool && chunks > 1)
-    pool->parallel_for(chunks, 1, body);
+    pool->parallel_for_affine(chunks, body);
   else
     body(0, chunks);
 }

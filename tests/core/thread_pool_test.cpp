@@ -29,6 +29,36 @@ TEST(ThreadPool, CoversEveryIndexExactlyOnce) {
   }
 }
 
+TEST(ThreadPool, AffineCoversEveryIndexOnceAndMixesWithParallelFor) {
+  for (unsigned threads : {1u, 2u, 4u}) {
+    ThreadPool pool(threads);
+    for (std::size_t n : {0u, 1u, 5u, 8u, 9u, 1000u, 10007u}) {
+      std::vector<std::atomic<int>> hits(n);
+      pool.parallel_for_affine(n, [&](std::size_t b, std::size_t e) {
+        ASSERT_LE(b, e);
+        ASSERT_LE(e, n);
+        for (std::size_t i = b; i < e; ++i) hits[i].fetch_add(1);
+      });
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 1) << "threads=" << threads << " n=" << n << " i=" << i;
+      // The other kind of dispatch right after works too (workers switch modes).
+      std::atomic<std::size_t> sum{0};
+      pool.parallel_for(n, 3, [&](std::size_t b, std::size_t e) { sum += e - b; });
+      EXPECT_EQ(sum.load(), n);
+    }
+  }
+}
+
+TEST(ThreadPool, AffineRethrowsAndStaysUsable) {
+  ThreadPool pool(2);
+  EXPECT_THROW(pool.parallel_for_affine(1000, [](std::size_t b, std::size_t) {
+    if (b == 0) throw std::runtime_error("stripe failed");
+  }),
+               std::runtime_error);
+  std::atomic<std::size_t> sum{0};
+  pool.parallel_for_affine(1000, [&](std::size_t b, std::size_t e) { sum += e - b; });
+  EXPECT_EQ(sum.load(), 1000u);
+}
+
 TEST(ThreadPool, ManyBackToBackDispatches) {
   ThreadPool pool(2);
   std::vector<double> data(500, 1.0);
