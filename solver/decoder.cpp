@@ -61,11 +61,17 @@ Decoder::Decoder(std::shared_ptr<const Rig> rig, DecoderSettings settings)
     for (const auto& e : d) order.push_back(e.second);
     base_nearest_.push_back(std::move(order));
   }
-  if (settings_.relax_sweeps > 0 || settings_.full_energy) full_encoding();
+  if (relax_sweeps() > 0 || settings_.full_energy) full_encoding();
   reset();
 }
 
 Decoder::~Decoder() = default;
+
+int Decoder::relax_sweeps() const {
+  if (settings_.relax_sweeps >= 0) return settings_.relax_sweeps;
+  const double n = std::max(1.0, double(rig_->hierarchy.vertex_count));
+  return std::clamp(int(kRelaxBudget / n), 2, 8);
+}
 
 void Decoder::reset() {
   x_ = rig_->welded_positions;
@@ -286,10 +292,10 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
 
     t_stage = Clock::now();
     for (std::size_t l = h.opt_level; l-- > 0;) replay(h.levels[l]);
-    if (settings_.relax_sweeps > 0) {
+    if (relax_sweeps() > 0) {
       vertex_fixed_.assign(h.vertex_count, 0);
       for (std::size_t k = 0; k < nm; ++k) vertex_fixed_[h.markers[k]] = fixed_[k];
-      relax(settings_.relax_sweeps);
+      relax(relax_sweeps());
     }
     bool finite = true;
     for (const Vec3d& p : x_) finite &= p.allFinite() && p.cwiseAbs().maxCoeff() < 1e30;

@@ -26,11 +26,15 @@ struct DecoderSettings {
   bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
   // Gauss-Seidel sweeps v_i <- F_i(V) with the full-resolution encoding after the last level,
-  // coloured by hierarchy level (so parallel and deterministic): they damp the high-frequency
-  // error that vertex splits leave (about one level pass each).
-  int relax_sweeps = 2;
+  // coloured by hierarchy level (so parallel and deterministic): they damp the error that
+  // vertex splits leave (about one level pass each; each sweep roughly halves G). < 0: a fixed
+  // budget of kRelaxBudget vertex updates per frame, at least 2 and at most 8 sweeps: 2 from
+  // 60K vertices up (real time at 100K), 8 below 15K, where converging further is cheap.
+  int relax_sweeps = -1;
   double relax_damping = 1.0;  // 1 = plain Gauss-Seidel
 };
+
+inline constexpr double kRelaxBudget = 120000.0;
 
 struct FrameReport {
   double energy = -1.0;             // G / diagonal^2 at full resolution; -1 when not computed
@@ -77,6 +81,7 @@ class Decoder {
 
  private:
   void replay(const EncodedSet& level);
+  int relax_sweeps() const;  // the sweeps this decoder runs (settings or the budget)
   void run_split(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
   void relax(int sweeps);
   const EncodedSet& full_encoding();

@@ -182,13 +182,18 @@ TEST(Player, RealTimeIsNeverFasterThanTheClip) {
   BONELESS_OFFSCREEN_OR_SKIP(r, 64, 48, quiet_options());
   WavingSource source(make_icosphere(1), 12, 120.0);
   r->set_mesh(source.rest().vertex_count(), source.rest().triangles, {}, {});
-  Player player(*r, source, {});
-  const auto t0 = std::chrono::steady_clock::now();
+  PlayerOptions options;
+  options.warmup_frames = 2;  // the schedule starts after these (shader compilation)
+  Player player(*r, source, options);
   player.run();
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::size_t shown = player.stats().size();
-  const std::size_t last = player.stats().back().frame;
-  EXPECT_GE(s, last / 120.0) << shown << " frames shown";
+  const auto& stats = player.stats();
+  ASSERT_GT(stats.size(), options.warmup_frames + 1);
+  // From the last warm-up frame on, showing frame k takes at least (k - k_w) / rate.
+  const std::size_t w = options.warmup_frames - 1;
+  double shown_s = 0.0;
+  for (std::size_t i = w + 1; i < stats.size(); ++i) shown_s += stats[i].total_ms / 1000.0;
+  const double clip_s = double(stats.back().frame - stats[w].frame) / 120.0;
+  EXPECT_GE(shown_s, clip_s - 5e-4) << stats.size() << " frames shown";
 }
 
 }  // namespace
