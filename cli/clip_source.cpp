@@ -7,16 +7,13 @@
 #include <cmath>
 #include <limits>
 
+#include "core/text_reader.h"
 #include "core/error.h"
 
 namespace boneless::cli {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string after_prefix(const std::string& label) {
   auto colon = label.rfind(':');
@@ -29,9 +26,9 @@ int find_label(const std::vector<std::string>& labels, const std::string& marker
     if (labels[i] == marker) return int(i);
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (after_prefix(labels[i]) == marker) return int(i);
-  const std::string m = lower(marker);
+  const std::string m = detail::to_lower(marker);
   for (std::size_t i = 0; i < labels.size(); ++i)
-    if (lower(after_prefix(labels[i])) == m) return int(i);
+    if (detail::to_lower(after_prefix(labels[i])) == m) return int(i);
   return -1;
 }
 

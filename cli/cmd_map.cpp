@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli/command.h"
+#include "core/text_reader.h"
 #include "core/error.h"
 #include "core/marker_map.h"
 #include "core/mesh_io.h"
@@ -29,10 +30,6 @@ struct MapOptions {
   bool no_icp = false, icp_scale = false;
 };
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 Registration reg{{"map", "map mocap markers onto mesh vertices automatically (align + ICP + snap)", [](CLI::App& sub) {
                     auto o = std::make_shared<MapOptions>();
@@ -73,12 +70,12 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       opt.headings = o->headings;
                       opt.icp = !o->no_icp;
                       opt.scale = o->icp_scale;
-                      const std::string ext = lower(std::filesystem::path(o->clip).extension().string());
+                      const std::string ext = detail::to_lower(std::filesystem::path(o->clip).extension().string());
                       opt.interior_points = ext == ".bvh";  // BVH joints sit inside the body
                       opt.target_label = o->group;
                       if (opt.target_label.empty())
                         for (const std::string& g : mesh.label_names)
-                          if (lower(g) == "body") opt.target_label = g;
+                          if (detail::to_lower(g) == "body") opt.target_label = g;
                       if (!opt.target_label.empty()) std::printf("mapping onto face group '%s'\n", opt.target_label.c_str());
 
                       mocap::MarkerFrame frame;

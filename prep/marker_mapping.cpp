@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cstring>
 
+#include "core/text_reader.h"
 #include "core/error.h"
 
 namespace boneless::prep {
@@ -219,16 +220,12 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // "L..."/"Left..."/"l_..." -> ("...", +1), right forms -> ("...", -1), else ("", 0).
 std::pair<std::string, int> side_key(const std::string& full) {
   const std::size_t colon = full.rfind(':');
   const std::string name = colon == std::string::npos ? full : full.substr(colon + 1);
-  const std::string low = lower(name);
+  const std::string low = detail::to_lower(name);
   for (auto [prefix, side] : {std::pair<const char*, int>{"left_", 1}, {"right_", -1}, {"left", 1}, {"right", -1},
                               {"l_", 1}, {"r_", -1}})
     if (low.rfind(prefix, 0) == 0 && low.size() > std::strlen(prefix)) return {low.substr(std::strlen(prefix)), side};
