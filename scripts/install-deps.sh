@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev libstb-dev
   libsuitesparse-dev libopenblas0-pthread libtbb-dev
   libglfw3-dev libvulkan-dev mesa-vulkan-drivers glslang-tools glslang-dev libglm-dev
+  libx11-dev libxext-dev
   vulkan-tools vulkan-validationlayers xvfb xauth ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev
 )
