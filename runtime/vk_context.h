@@ -109,4 +109,8 @@ void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, V
                 VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
                 VkAccessFlags2 dst_access);
 
+// Records the copy of a colour image (COLOR_ATTACHMENT_OPTIMAL, left in TRANSFER_SRC_OPTIMAL)
+// into a host-visible buffer of extent.width * extent.height * 4 bytes, made visible to host reads.
+void copy_color_image_to_host(VkCommandBuffer cmd, VkImage image, VkExtent2D extent, VkBuffer buffer);
+
 }  // namespace boneless::runtime
