@@ -3,6 +3,7 @@
 // (and in `face_labels` when present). Vertex order is the file's own order.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,8 +23,12 @@ struct Mesh {
   std::vector<std::uint32_t> face_labels;
   std::vector<std::string> label_names;
 
-  // Base-colour texture: a path relative to the mesh file, or empty.
+  // Base-colour texture: a path relative to the mesh file, "embedded:<n>" for glTF image n
+  // stored inside the file, or empty.
   std::string base_color_texture;
+  // The encoded image (PNG/JPEG bytes) when the base-colour texture is embedded in the
+  // source file (GLB buffer view or data: URI); empty otherwise.
+  std::vector<std::uint8_t> base_color_image;
 
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t triangle_count() const { return triangles.size(); }
