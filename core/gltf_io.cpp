@@ -45,9 +45,14 @@ constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;
 constexpr std::uint32_t kChunkBin = 0x004E4942;
 
-bool dummy_image_loader(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                        void*) {
-  return true;  // images are referenced by URI, never decoded here
+// Images are never decoded here. A data: URI image (no bufferView, no uri kept by tinygltf)
+// keeps its encoded bytes in Image::image for embedded_image_bytes(); buffer-view images are
+// copied later with our own bounds checks (tinygltf hands the loader an unchecked pointer);
+// external files are only referenced by URI.
+bool keep_data_uri_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                         const unsigned char* bytes, int size, void*) {
+  if (image->bufferView < 0 && image->uri.empty() && bytes && size > 0) image->image.assign(bytes, bytes + size);
+  return true;
 }
 
 int components_of(int type) {
@@ -196,17 +201,46 @@ struct Reader {
   std::size_t count(int idx, const char* use) const { return view(idx, use).count; }
 };
 
+// Index of the image behind a material's base colour, or -1.
+int base_color_image_index(const tinygltf::Model& m, int material) {
+  if (material < 0 || std::size_t(material) >= m.materials.size()) return -1;
+  const int tex = m.materials[std::size_t(material)].pbrMetallicRoughness.baseColorTexture.index;
+  if (tex < 0 || std::size_t(tex) >= m.textures.size()) return -1;
+  const int img = m.textures[std::size_t(tex)].source;
+  return img < 0 || std::size_t(img) >= m.images.size() ? -1 : img;
+}
+
 // Image reference for a material's base colour: URI, or "embedded:<n>".
 std::string texture_reference(const tinygltf::Model& m, int material) {
-  if (material < 0 || std::size_t(material) >= m.materials.size()) return {};
-  const int tex = m.materials[std::size_t(material)].pbrMetallicRoughness.baseColorTexture.index;
-  if (tex < 0 || std::size_t(tex) >= m.textures.size()) return {};
-  const int img = m.textures[std::size_t(tex)].source;
-  if (img < 0 || std::size_t(img) >= m.images.size()) return {};
+  const int img = base_color_image_index(m, material);
+  if (img < 0) return {};
   const tinygltf::Image& image = m.images[std::size_t(img)];
   if (image.bufferView >= 0 || image.uri.empty() || image.uri.rfind("data:", 0) == 0)
     return "embedded:" + std::to_string(img);
   return image.uri;
+}
+
+// The encoded bytes (PNG/JPEG as the file stores them) of image `img` when it lives inside the
+// file: a bufferView (bounds checked here) or a data: URI. Empty for an external image.
+std::vector<std::uint8_t> embedded_image_bytes(const Reader& r, int img) {
+  const tinygltf::Model& m = r.model;
+  const tinygltf::Image& image = m.images[std::size_t(img)];
+  const std::string where = "image " + std::to_string(img);
+  if (image.bufferView < 0) return {image.image.begin(), image.image.end()};  // data: URI (or external: empty)
+  if (std::size_t(image.bufferView) >= m.bufferViews.size())
+    r.fail(where, "refers to bufferView " + std::to_string(image.bufferView) + " but the file has " +
+                      std::to_string(m.bufferViews.size()));
+  const tinygltf::BufferView& bv = m.bufferViews[std::size_t(image.bufferView)];
+  if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
+    r.fail(where, "its bufferView " + std::to_string(image.bufferView) + " refers to a missing buffer");
+  const tinygltf::Buffer& buf = m.buffers[std::size_t(bv.buffer)];
+  if (bv.byteLength == 0) r.fail(where, "its bufferView " + std::to_string(image.bufferView) + " is empty");
+  if (std::uint64_t(bv.byteOffset) + bv.byteLength > buf.data.size())
+    r.fail(where, "bufferView " + std::to_string(image.bufferView) + " (bytes " + std::to_string(bv.byteOffset) + ".." +
+                      std::to_string(bv.byteOffset + bv.byteLength) + ") lies outside buffer " +
+                      std::to_string(bv.buffer) + " of " + std::to_string(buf.data.size()) + " bytes");
+  const auto* begin = buf.data.data() + bv.byteOffset;
+  return {begin, begin + bv.byteLength};
 }
 
 void merge_mesh(const Reader& r, GltfAsset& asset) {
@@ -313,7 +347,11 @@ void merge_mesh(const Reader& r, GltfAsset& asset) {
     } else {
       for (std::size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
     }
-    if (mesh.base_color_texture.empty()) mesh.base_color_texture = texture_reference(m, p.material);
+    if (mesh.base_color_texture.empty()) {
+      mesh.base_color_texture = texture_reference(m, p.material);
+      if (mesh.base_color_texture.rfind("embedded:", 0) == 0)
+        mesh.base_color_image = embedded_image_bytes(r, base_color_image_index(m, p.material));
+    }
   }
   sink.finish();
   asset.stats.set_identity_vertex_map(mesh.positions.size());
@@ -536,7 +574,7 @@ GltfAsset parse_gltf(std::string_view bytes, const std::string& file, const std:
     where_json = "JSON";
   }
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(&dummy_image_loader, nullptr);
+  loader.SetImageLoader(&keep_data_uri_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;

@@ -75,7 +75,9 @@ struct GltfAsset {
   // material name). Non-indexed primitives use consecutive vertices. Triangle strips and
   // fans are converted; point and line primitives are skipped (with a warning).
   // base_color_texture: the image URI relative to the file, or "embedded:<image index>"
-  // for images in a buffer view or data URI.
+  // for images in a buffer view or data URI; for those, base_color_image holds the image's
+  // encoded bytes exactly as stored (PNG/JPEG, not decoded here). The first primitive with a
+  // base-colour texture chooses it.
   Mesh mesh;
   MeshFileStats stats;
   int mesh_index = -1;  // which glTF mesh `mesh` is
@@ -107,8 +109,9 @@ GltfAsset parse_gltf(std::string_view bytes, const std::string& name, const std:
                      bool expect_glb = false);
 
 // Writes one mesh as one node + one triangle primitive: POSITION (with min/max), NORMAL and
-// TEXCOORD_0 when present, uint32 indices; a material with the base-colour texture URI when
-// base_color_texture is a path (not "embedded:..."). ".glb" writes a binary container,
+// TEXCOORD_0 when present, uint32 indices; a material with the base-colour texture: the image
+// bytes in a buffer view when base_color_image is non-empty (read back as "embedded:0"), else
+// the URI when base_color_texture is a path (not "embedded:..."). ".glb" writes a binary container,
 // ".gltf" JSON with the buffer embedded as a base64 data URI. Face labels are not written.
 // Written through write_file_atomically; throws InputError on I/O failure.
 void write_gltf(const Mesh& mesh, const std::filesystem::path& path);

@@ -102,14 +102,27 @@ void write_gltf(const Mesh& mesh, const std::filesystem::path& path) {
   accessors.push_back({{"bufferView", add_view(idx_at, bin.size() - idx_at, 34963)},
                        {"componentType", 5125}, {"count", mesh.triangles.size() * 3}, {"type", "SCALAR"}});
   json primitive = {{"attributes", attributes}, {"indices", int(accessors.size()) - 1}, {"mode", 4}};
+  json image;  // the base-colour image: embedded bytes (a buffer view after the indices) or a URI
+  if (!mesh.base_color_image.empty()) {
+    const std::vector<std::uint8_t>& im = mesh.base_color_image;
+    const bool png = im.size() >= 8 && std::memcmp(im.data(), "\x89PNG\r\n\x1a\n", 8) == 0;
+    const bool jpeg = im.size() >= 3 && im[0] == 0xFF && im[1] == 0xD8 && im[2] == 0xFF;
+    if (!png && !jpeg) throw InputError(file, "embedded image", "base-colour image is neither PNG nor JPEG");
+    const std::size_t at = bin.size();
+    bin.append(reinterpret_cast<const char*>(im.data()), im.size());
+    views.push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", im.size()}});
+    image = {{"bufferView", int(views.size()) - 1}, {"mimeType", png ? "image/png" : "image/jpeg"}};
+  } else if (!mesh.base_color_texture.empty() && mesh.base_color_texture.rfind("embedded:", 0) != 0) {
+    image = {{"uri", mesh.base_color_texture}};
+  }
   json doc = {{"asset", {{"version", "2.0"}, {"generator", "boneless"}}},
               {"scene", 0},
               {"scenes", json::array({{{"nodes", {0}}}})},
               {"nodes", json::array({{{"mesh", 0}}})},
               {"bufferViews", views},
               {"accessors", accessors}};
-  if (!mesh.base_color_texture.empty() && mesh.base_color_texture.rfind("embedded:", 0) != 0) {
-    doc["images"] = json::array({{{"uri", mesh.base_color_texture}}});
+  if (!image.is_null()) {
+    doc["images"] = json::array({image});
     doc["textures"] = json::array({{{"source", 0}}});
     doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
     primitive["material"] = 0;
