@@ -26,7 +26,8 @@ constexpr std::uint32_t tag(const char (&s)[5]) {
          std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
 }
 constexpr std::uint32_t kTagMesh = tag("MESH"), kTagWeld = tag("WELD"), kTagMark = tag("MARK"),
-                        kTagHier = tag("HIER");
+                        kTagHier = tag("HIER"), kTagImage = tag("IMAG");
+constexpr std::uint32_t kSectionTags[5] = {kTagMesh, kTagWeld, kTagMark, kTagHier, kTagImage};
 
 class Writer {
  public:
@@ -181,6 +182,15 @@ std::string section_markers(const Rig& rig) {
   return std::move(w.bytes());
 }
 
+std::string section_image(const Rig& rig) {
+  Writer w;
+  const std::vector<std::uint8_t>& im = rig.mesh.base_color_image;
+  BONELESS_ASSERT(im.size() <= 0xffffffffu, "embedded image over 4 GiB");
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(im.size()));
+  w.put_array(im.data(), im.size());
+  return std::move(w.bytes());
+}
+
 std::string section_hierarchy(const Rig& rig) {
   Writer w;
   const Hierarchy& h = rig.hierarchy;
@@ -274,6 +284,13 @@ void read_marker_section(Reader& r, Rig& rig) {
   }
 }
 
+void read_image_section(Reader& r, Rig& rig) {
+  const std::uint32_t n = r.get<std::uint32_t>("embedded image size");
+  r.get_array(rig.mesh.base_color_image, n, "embedded image");
+  if (n > 0 && rig.mesh.base_color_texture.empty())
+    r.fail("embedded image of " + std::to_string(n) + " bytes but the mesh names no base-colour texture");
+}
+
 void read_hierarchy_section(Reader& r, Rig& rig) {
   Hierarchy& h = rig.hierarchy;
   h.vertex_count = r.get<std::uint32_t>("vertex count");
@@ -346,10 +363,11 @@ std::uint32_t crc32(std::string_view bytes) {
 }
 
 std::string serialize_rig(const Rig& rig) {
-  const std::array<std::pair<std::uint32_t, std::string>, 4> sections = {{{kTagMesh, section_mesh(rig)},
+  const std::array<std::pair<std::uint32_t, std::string>, 5> sections = {{{kTagMesh, section_mesh(rig)},
                                                                           {kTagWeld, section_weld(rig)},
                                                                           {kTagMark, section_markers(rig)},
-                                                                          {kTagHier, section_hierarchy(rig)}}};
+                                                                          {kTagHier, section_hierarchy(rig)},
+                                                                          {kTagImage, section_image(rig)}}};
   std::uint64_t total = kHeaderSize;
   for (const auto& s : sections) total += 16 + s.second.size();
   Writer w;
@@ -382,24 +400,27 @@ Rig parse_rig(std::string_view bytes, const std::string& file) {
   std::uint32_t reserved;
   std::memcpy(&reserved, bytes.data() + 28, 4);
   if (reserved != 0) throw InputError(file, at_byte(28), "reserved header field is not zero");
-  if (version != kRigFileVersion)
-    throw InputError(file, at_byte(8), "unsupported rig version " + std::to_string(version) + " (this build reads " +
-                                           std::to_string(kRigFileVersion) + ")");
+  if (version != kRigFileVersion && version != 1)
+    throw InputError(file, at_byte(8), "unsupported rig version " + std::to_string(version) + " (this build reads 1 to " +
+                                           std::to_string(kRigFileVersion) + "; re-bake the rig)");
   if (total != bytes.size())
     throw InputError(file, at_byte(16), "file is " + std::to_string(bytes.size()) + " bytes but its header says " +
                                             std::to_string(total) + " (truncated or padded)");
-  const std::uint32_t expected[4] = {kTagMesh, kTagWeld, kTagMark, kTagHier};
-  if (count != 4) throw InputError(file, at_byte(12), "expected 4 sections, header says " + std::to_string(count));
+  // Version 1 has no IMAG section (no embedded texture).
+  const std::uint32_t sections = version == 1 ? 4 : 5;
+  if (count != sections)
+    throw InputError(file, at_byte(12), "expected " + std::to_string(sections) + " sections, header says " +
+                                            std::to_string(count));
   Rig rig;
   std::size_t pos = kHeaderSize;
-  for (std::uint32_t s = 0; s < 4; ++s) {
+  for (std::uint32_t s = 0; s < sections; ++s) {
     if (bytes.size() - pos < 16) throw InputError(file, at_byte(pos), "truncated section header");
     std::uint32_t t, scrc;
     std::uint64_t size;
     std::memcpy(&t, bytes.data() + pos, 4);
     std::memcpy(&scrc, bytes.data() + pos + 4, 4);
     std::memcpy(&size, bytes.data() + pos + 8, 8);
-    if (t != expected[s]) throw InputError(file, at_byte(pos), "unexpected section tag");
+    if (t != kSectionTags[s]) throw InputError(file, at_byte(pos), "unexpected section tag");
     if (size > bytes.size() - pos - 16) throw InputError(file, at_byte(pos + 8), "section runs past the end of the file");
     const std::string_view payload = bytes.substr(pos + 16, size);
     if (crc32(payload) != scrc) throw InputError(file, at_byte(pos + 4), "section checksum mismatch (corrupt file)");
@@ -412,6 +433,7 @@ Rig parse_rig(std::string_view bytes, const std::string& file) {
         break;
       case 2: read_marker_section(r, rig); break;
       case 3: read_hierarchy_section(r, rig); break;
+      case 4: read_image_section(r, rig); break;
     }
     if (!r.done()) r.fail("section has trailing bytes");
     pos += 16 + size;
