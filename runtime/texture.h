@@ -1,5 +1,5 @@
-// The base-colour texture of a mesh read by core/mesh_io.h, as the RGBA8 image
-// Renderer::set_mesh takes.
+// The base-colour texture of a mesh (read by core/mesh_io.h or loaded from a rig), as the RGBA8
+// image Renderer::set_mesh takes.
 #pragma once
 
 #include <filesystem>
@@ -9,10 +9,14 @@
 
 namespace boneless::runtime {
 
-// Returns an empty image when the mesh has no UVs or names no texture. Otherwise reads
-// mesh.base_color_texture: a path relative to `mesh_file`'s folder, or "embedded:<index>" for an
-// image inside the glTF/GLB file itself. Throws InputError naming the file when the texture is
-// named but cannot be read or decoded.
+// Returns an empty image when the mesh has no UVs or names no texture. Otherwise:
+// - mesh.base_color_image non-empty (an image embedded in the glTF/GLB, carried by the rig):
+//   decodes those bytes from memory; the file is not re-opened.
+// - mesh.base_color_texture a path: reads it relative to `mesh_file`'s folder.
+// - "embedded:<n>" without bytes (a mesh whose image bytes were not kept): an error.
+// `mesh_file` is the file the mesh came from (mesh or rig); it names errors. Throws
+// InputError(mesh_file, "embedded image", reason) when embedded bytes do not decode, and
+// InputError naming the texture file when an external texture cannot be read or decoded.
 RgbaImage load_base_color_texture(const Mesh& mesh, const std::filesystem::path& mesh_file);
 
 }  // namespace boneless::runtime
