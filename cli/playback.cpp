@@ -73,8 +73,9 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   ro.wireframe = request.wireframe;
   ro.title = "boneless - " + request.clip.filename().string();
   auto renderer = runtime::Renderer::create(request.target, request.width, request.height, ro);
-  // The rig keeps the mesh's texture reference, relative to the mesh file; a texture file
-  // beside the rig is found, one embedded in the original glTF is not (drawn untextured).
+  // A texture embedded in the source glTF/GLB travels inside the rig (its encoded bytes) and is
+  // decoded from there; an external texture path is resolved relative to the rig's folder (so
+  // it is found only when the texture file sits beside the rig as it sat beside the mesh).
   runtime::RgbaImage texture;
   try {
     texture = runtime::load_base_color_texture(rig.mesh, request.rig);
