@@ -73,6 +73,12 @@ int Decoder::relax_sweeps() const {
   return std::clamp(int(kRelaxBudget / n), 2, 8);
 }
 
+int Decoder::gauss_newton_steps() const {
+  if (settings_.gauss_newton.max_iterations >= 0) return settings_.gauss_newton.max_iterations;
+  const double n = std::max(1.0, double(rig_->hierarchy.opt.vertices.size()));
+  return std::clamp(int(kGaussNewtonBudget / n), 3, 30);
+}
+
 void Decoder::reset() {
   x_ = rig_->welded_positions;
   last_good_ = x_;
@@ -277,6 +283,7 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     }
     GaussNewtonOptions gopt = settings_.gauss_newton;
     gopt.initial_energy = g_start;
+    gopt.max_iterations = gauss_newton_steps();
     gopt.absolute_tolerance = std::max(gopt.absolute_tolerance, 1e-14 / norm);
     const GaussNewtonStats stats = gn_->solve(x_, fixed_, gopt, pool_.get());
     report_.energy_opt_initial = stats.initial_energy * norm;

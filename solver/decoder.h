@@ -22,19 +22,26 @@ namespace boneless::solver {
 
 struct DecoderSettings {
   unsigned threads = 1;  // total threads, the caller included (1 = no pool)
-  GaussNewtonOptions gauss_newton{.max_iterations = 3, .relative_tolerance = 2e-3};
+  // max_iterations < 0: a fixed budget of kGaussNewtonBudget optimisation-level vertex steps
+  // per frame, at least 3 and at most 30 steps: 3 from about 45K vertices up (the cost of a step
+  // grows with the level), up to 30 on small characters, where the fixed-Hessian steps converge
+  // slowly on large poses and cost little (measured on CesiumMan with 30 % of the markers
+  // dropped: mean error 2.56 % with 3 steps, 1.98 % with 20).
+  GaussNewtonOptions gauss_newton{.max_iterations = -1, .relative_tolerance = 2e-3};
   bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
   // Gauss-Seidel sweeps v_i <- F_i(V) with the full-resolution encoding after the last level,
   // coloured by hierarchy level (so parallel and deterministic): they damp the error that
   // vertex splits leave (about one level pass each; each sweep roughly halves G). < 0: a fixed
   // budget of kRelaxBudget vertex updates per frame, at least 2 and at most 8 sweeps: 2 from
-  // 60K vertices up (real time at 100K), 8 below 15K, where converging further is cheap.
+  // 60K vertices up (real time at 100K), 8 below 15K. Not more: on CesiumMan the converged
+  // energy's own error peaks above the sweeps' (max error 4.55 % with 8 sweeps, 4.76 % with 16).
   int relax_sweeps = -1;
   double relax_damping = 1.0;  // 1 = plain Gauss-Seidel
 };
 
 inline constexpr double kRelaxBudget = 120000.0;
+inline constexpr double kGaussNewtonBudget = 4800.0;
 
 struct FrameReport {
   double energy = -1.0;             // G / diagonal^2 at full resolution; -1 when not computed
@@ -81,7 +88,8 @@ class Decoder {
 
  private:
   void replay(const EncodedSet& level);
-  int relax_sweeps() const;  // the sweeps this decoder runs (settings or the budget)
+  int relax_sweeps() const;         // the sweeps this decoder runs (settings or the budget)
+  int gauss_newton_steps() const;   // the most Gauss-Newton steps per frame (settings or the budget)
   void run_split(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
   void relax(int sweeps);
   const EncodedSet& full_encoding();
