@@ -8,6 +8,7 @@ find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)
 add_library(boneless_runtime STATIC
   camera.cpp
   contact_shadow.cpp
+  face_culling.cpp
   frame_output.cpp
   frame_stats.cpp
   image.cpp

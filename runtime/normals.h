@@ -26,6 +26,8 @@ class VertexNormals {
   // offsets (vertex_count + 1) followed by triangle ids: the layout normals.comp reads.
   const std::vector<std::uint32_t>& packed_adjacency() const { return packed_; }
   std::size_t vertex_count() const { return vertex_count_; }
+  // The triangles given to set_topology.
+  std::span<const Tri> triangles() const { return triangles_; }
 
  private:
   std::size_t vertex_count_ = 0;

@@ -55,6 +55,9 @@ struct RendererOptions {
   bool ground = true;
   bool wireframe = false;                  // ignored where fillModeNonSolid is unsupported
   bool markers = true;
+  // Cull the character's back faces when its mesh is closed and consistently oriented and the
+  // camera is outside its bounding box: the same image for about half the rasterisation work.
+  bool cull_closed = true;
   bool readback = true;                    // offscreen: copy every frame for read_pixels()
   float marker_size_px = 9.0f;
   Shading shading;
@@ -67,6 +70,7 @@ struct FrameTimings {
   double record_ms = 0;   // command recording and submission (and present)
   double total_ms = 0;    // the whole draw() call
   bool presented = true;  // false when skipped (window minimised / swapchain being recreated)
+  bool culled = false;    // the character's back faces were culled (RendererOptions::cull_closed)
 };
 
 // Keys the window reports to the player (GLFW key codes are not exposed).

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "runtime/face_culling.h"
 #include "runtime/overlay_text.h"
 #include "shaders/ground_frag.h"
 #include "shaders/ground_vert.h"
@@ -47,6 +48,8 @@ struct GraphicsDesc {
   bool depth_write = true;  // with the test
   enum class Blend { kNone, kAlpha, kMultiply } blend = Blend::kNone;  // kMultiply: dst *= src
   bool depth_bias = false;
+  VkCullModeFlags cull = VK_CULL_MODE_NONE;
+  VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
 };
 
 // Ground tessellation (shaders/ground.vert) and contact-shadow patch (shaders/shadow.vert).
@@ -73,8 +76,8 @@ VkPipeline make_graphics(VkDevice device, VkPipelineLayout layout, VkFormat colo
   vp.scissorCount = 1;
   VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   rs.polygonMode = d.polygon;
-  rs.cullMode = VK_CULL_MODE_NONE;
-  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.cullMode = d.cull;
+  rs.frontFace = d.front_face;
   rs.lineWidth = 1.0f;
   rs.depthBiasEnable = d.depth_bias ? VK_TRUE : VK_FALSE;
   rs.depthBiasConstantFactor = -2.0f;
@@ -255,6 +258,13 @@ void RendererBase::create_pipelines() {
                      {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
                      {2, 1, VK_FORMAT_R32G32_SFLOAT, 0}};
   mesh_pipeline_ = make_graphics(dev, graphics_pipeline_layout_, color_format_, kDepthFormat, mesh);
+  // Back faces culled, for closed meshes (see face_culling.h): front faces counter-clockwise
+  // (outward triangles) or clockwise (a mesh whose triangles wind inside out).
+  GraphicsDesc culled = mesh;
+  culled.cull = VK_CULL_MODE_BACK_BIT;
+  mesh_cull_pipeline_ = make_graphics(dev, graphics_pipeline_layout_, color_format_, kDepthFormat, culled);
+  culled.front_face = VK_FRONT_FACE_CLOCKWISE;
+  mesh_cull_cw_pipeline_ = make_graphics(dev, graphics_pipeline_layout_, color_format_, kDepthFormat, culled);
   if (ctx_->wireframe_supported()) {
     GraphicsDesc wire = mesh;
     wire.polygon = VK_POLYGON_MODE_LINE;
@@ -311,8 +321,8 @@ void RendererBase::destroy_base() {
   }
   for (auto& fence : fences_)
     if (fence) vkDestroyFence(dev, fence, nullptr), fence = VK_NULL_HANDLE;
-  for (VkPipeline p : {mesh_pipeline_, wire_pipeline_, ground_pipeline_, shadow_pipeline_, marker_pipeline_,
-                       overlay_pipeline_, normals_pipeline_})
+  for (VkPipeline p : {mesh_pipeline_, mesh_cull_pipeline_, mesh_cull_cw_pipeline_, wire_pipeline_, ground_pipeline_,
+                       shadow_pipeline_, marker_pipeline_, overlay_pipeline_, normals_pipeline_})
     if (p) vkDestroyPipeline(dev, p, nullptr);
   vkDestroyPipelineLayout(dev, graphics_pipeline_layout_, nullptr);
   vkDestroyPipelineLayout(dev, compute_pipeline_layout_, nullptr);
@@ -421,6 +431,8 @@ void RendererBase::set_mesh(std::size_t vertex_count, std::span<const Tri> trian
   vertex_count_ = vertex_count;
   index_count_ = triangles.size() * 3;
   ground_half_extent_ = 0;
+  closed_ = closed_and_oriented(triangles);
+  winding_ = 0;
 }
 
 void RendererBase::ensure_host_buffer(Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage) {
@@ -429,14 +441,9 @@ void RendererBase::ensure_host_buffer(Buffer& b, VkDeviceSize size, VkBufferUsag
   b = ctx_->create_buffer(std::max<VkDeviceSize>(size + size / 2, 256), usage, true);
 }
 
-void RendererBase::fill_uniforms(FrameUniforms& u, std::span<const Vec3f> positions, const Camera& camera) {
+void RendererBase::fill_uniforms(FrameUniforms& u, std::span<const Vec3f> positions, const BoundingBox& box,
+                                 const Camera& camera) {
   const Shading& s = options_.shading;
-  const BoundingBox box = [&] {
-    BoundingBox b;
-    const std::size_t stride = std::max<std::size_t>(1, positions.size() / 65536);
-    for (std::size_t i = 0; i < positions.size(); i += stride) b.extend(positions[i]);
-    return b;
-  }();
   if (!ground_y_) ground_y_ = box.min.y();
   if (ground_half_extent_ <= 0) {
     ground_half_extent_ = std::max(1.5f * box.diagonal(), 1e-3f);
@@ -488,7 +495,15 @@ FrameTimings RendererBase::draw(std::span<const Vec3f> positions, std::span<cons
   t.normals_ms = ms_since(t1);
 
   const auto t2 = Clock::now();
-  fill_uniforms(*static_cast<FrameUniforms*>(f.uniforms.mapped), positions, camera);
+  const BoundingBox box = [&] {  // sampled: the ground and shadow need only its rough extent
+    BoundingBox b;
+    const std::size_t stride = std::max<std::size_t>(1, positions.size() / 65536);
+    for (std::size_t i = 0; i < positions.size(); i += stride) b.extend(positions[i]);
+    return b;
+  }();
+  fill_uniforms(*static_cast<FrameUniforms*>(f.uniforms.mapped), positions, box, camera);
+  const VkPipeline mesh_pipeline = choose_mesh_pipeline(positions, box, camera);
+  t.culled = mesh_pipeline != mesh_pipeline_;
   const std::size_t marker_count = options_.markers ? markers.size() : 0;
   if (marker_count) {
     ensure_host_buffer(f.markers, marker_count * 12, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
@@ -504,7 +519,7 @@ FrameTimings RendererBase::draw(std::span<const Vec3f> positions, std::span<cons
   }
 
   vk_check(vkResetCommandPool(device(), f.pool, 0), "vkResetCommandPool");
-  record(f.cmd, slot, *target, marker_count, overlay.size());
+  record(f.cmd, slot, *target, mesh_pipeline, marker_count, overlay.size());
 
   VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
   cmd_info.commandBuffer = f.cmd;
@@ -528,8 +543,26 @@ FrameTimings RendererBase::draw(std::span<const Vec3f> positions, std::span<cons
   return t;
 }
 
-void RendererBase::record(VkCommandBuffer cmd, int slot, const TargetImage& target, std::size_t marker_count,
-                          std::size_t overlay_vertices) {
+VkPipeline RendererBase::choose_mesh_pipeline(std::span<const Vec3f> positions, const BoundingBox& box,
+                                              const Camera& camera) {
+  if (!closed_ || !options_.cull_closed) return mesh_pipeline_;
+  if (winding_ == 0) {  // once per mesh: deformation keeps a closed surface's orientation
+    const double v = signed_volume6(positions, normals_.triangles());
+    winding_ = v > 0 ? 1 : v < 0 ? -1 : 2;
+  }
+  if (winding_ == 2) return mesh_pipeline_;  // flat: no outside to tell
+  // From inside (a camera zoomed into the character), or with the near plane cutting into it,
+  // back faces are what is visible. The box is sampled and may miss extreme vertices: within a
+  // grown box (5 % of its diagonal plus the near distance) counts as inside.
+  const Vec3f eye = camera.eye();
+  const Vec3f margin = Vec3f::Constant(0.05f * box.diagonal() + camera.near_plane);
+  if ((eye.array() >= (box.min - margin).array()).all() && (eye.array() <= (box.max + margin).array()).all())
+    return mesh_pipeline_;
+  return winding_ > 0 ? mesh_cull_pipeline_ : mesh_cull_cw_pipeline_;
+}
+
+void RendererBase::record(VkCommandBuffer cmd, int slot, const TargetImage& target, VkPipeline mesh_pipeline,
+                          std::size_t marker_count, std::size_t overlay_vertices) {
   FrameResources& f = frames_[slot];
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -601,7 +634,7 @@ void RendererBase::record(VkCommandBuffer cmd, int slot, const TargetImage& targ
       vkCmdDraw(cmd, kShadowVertices, 1, 0, 0);
     }
   }
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mesh_pipeline_);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mesh_pipeline);
   VkBuffer vbs[2] = {f.vertices.buffer, uvs_.buffer};
   VkDeviceSize offsets[2] = {0, 0};
   vkCmdBindVertexBuffers(cmd, 0, 2, vbs, offsets);

@@ -93,9 +93,13 @@ class RendererBase : public Renderer {
   void write_descriptor_sets();
   void ensure_host_buffer(Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage);
   Buffer upload_device_buffer(const void* data, VkDeviceSize size, VkBufferUsageFlags usage);
-  void fill_uniforms(FrameUniforms& u, std::span<const Vec3f> positions, const Camera& camera);
-  void record(VkCommandBuffer cmd, int slot, const TargetImage& target, std::size_t marker_count,
-              std::size_t overlay_vertices);
+  void fill_uniforms(FrameUniforms& u, std::span<const Vec3f> positions, const BoundingBox& box,
+                     const Camera& camera);
+  // The character's pipeline this frame: back faces culled when the mesh is closed and the
+  // camera outside its box (options.cull_closed), else none culled.
+  VkPipeline choose_mesh_pipeline(std::span<const Vec3f> positions, const BoundingBox& box, const Camera& camera);
+  void record(VkCommandBuffer cmd, int slot, const TargetImage& target, VkPipeline mesh_pipeline,
+              std::size_t marker_count, std::size_t overlay_vertices);
 
   std::unique_ptr<VkContext> ctx_;
   std::unique_ptr<ThreadPool> pool_;
@@ -104,13 +108,17 @@ class RendererBase : public Renderer {
   VkDescriptorPool descriptor_pool_ = VK_NULL_HANDLE;
   VkPipelineLayout graphics_pipeline_layout_ = VK_NULL_HANDLE, compute_pipeline_layout_ = VK_NULL_HANDLE;
   VkPipeline mesh_pipeline_ = VK_NULL_HANDLE, wire_pipeline_ = VK_NULL_HANDLE, ground_pipeline_ = VK_NULL_HANDLE,
-             shadow_pipeline_ = VK_NULL_HANDLE,
-             marker_pipeline_ = VK_NULL_HANDLE, overlay_pipeline_ = VK_NULL_HANDLE, normals_pipeline_ = VK_NULL_HANDLE;
+             shadow_pipeline_ = VK_NULL_HANDLE, marker_pipeline_ = VK_NULL_HANDLE, overlay_pipeline_ = VK_NULL_HANDLE,
+             normals_pipeline_ = VK_NULL_HANDLE;
+  // The mesh pipeline with back faces culled: front faces counter-clockwise / clockwise.
+  VkPipeline mesh_cull_pipeline_ = VK_NULL_HANDLE, mesh_cull_cw_pipeline_ = VK_NULL_HANDLE;
   VkSampler sampler_ = VK_NULL_HANDLE;
   Image texture_;
   bool has_texture_ = false;
   Buffer indices_, uvs_, adjacency_;
   std::size_t vertex_count_ = 0, index_count_ = 0;
+  bool closed_ = false;  // closed_and_oriented(triangles) of the mesh
+  int winding_ = 0;      // closed mesh: 1 outward, -1 inside out, 2 no volume, 0 not known yet
   VertexNormals normals_;
   std::optional<float> ground_y_;
   float ground_half_extent_ = 0, shadow_falloff_ = 0;

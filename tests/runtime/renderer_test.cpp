@@ -10,6 +10,7 @@
 
 #include "core/mesh.h"
 #include "core/shapes.h"
+#include "runtime/face_culling.h"
 #include "runtime/renderer.h"
 #include "vulkan_env.h"
 
@@ -312,6 +313,86 @@ TEST(Renderer, ReadbackOnlyWhenAsked) {
   r->draw(mesh.positions, {}, cam);
   EXPECT_TRUE(r->read_pixels().empty()) << "one capture per request";
   EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
+}
+
+// Back-face culling (face_culling.h): only a closed, consistently oriented surface qualifies.
+TEST(FaceCulling, ClosedAndOrientedOnlyForWatertightConsistentMeshes) {
+  const Mesh sphere = test_mesh();
+  EXPECT_TRUE(closed_and_oriented(sphere.triangles));
+  EXPECT_GT(signed_volume6(sphere.positions, sphere.triangles), 0.0);
+  std::vector<Tri> reversed = sphere.triangles;
+  for (Tri& t : reversed) std::swap(t[1], t[2]);
+  EXPECT_TRUE(closed_and_oriented(reversed));
+  EXPECT_LT(signed_volume6(sphere.positions, reversed), 0.0);
+  // Volume of the unit-cube-like sphere does not depend on where it is.
+  std::vector<Vec3f> moved = sphere.positions;
+  for (Vec3f& p : moved) p += Vec3f(1000.0f, -500.0f, 250.0f);
+  EXPECT_NEAR(signed_volume6(moved, sphere.triangles) / signed_volume6(sphere.positions, sphere.triangles), 1.0, 1e-3);
+
+  std::vector<Tri> open(sphere.triangles.begin() + 1, sphere.triangles.end());  // one hole
+  EXPECT_FALSE(closed_and_oriented(open));
+  std::vector<Tri> one_flipped = sphere.triangles;
+  std::swap(one_flipped[7][1], one_flipped[7][2]);
+  EXPECT_FALSE(closed_and_oriented(one_flipped));
+  std::vector<Tri> doubled = sphere.triangles;
+  doubled.push_back(sphere.triangles[3]);
+  EXPECT_FALSE(closed_and_oriented(doubled));
+  EXPECT_FALSE(closed_and_oriented({}));
+  EXPECT_FALSE(closed_and_oriented(std::vector<Tri>{{0, 0, 1}}));
+}
+
+std::size_t pixels_differing(const RgbaImage& a, const RgbaImage& b, int tolerance) {
+  EXPECT_EQ(a.pixels.size(), b.pixels.size());
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 3 < std::min(a.pixels.size(), b.pixels.size()); i += 4)
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(int(a.pixels[i + k]) - int(b.pixels[i + k])) > tolerance) {
+        ++n;
+        break;
+      }
+  return n;
+}
+
+// Culling the back faces of a closed mesh seen from outside changes no pixel (ground, shadow and
+// markers included), whichever way its triangles wind; an open mesh and a camera inside the
+// mesh's box are drawn without culling.
+TEST(Renderer, BackFacesCulledOnlyWhereTheImageStaysTheSame) {
+  RendererOptions o;
+  o.validation = true;
+  BONELESS_OFFSCREEN_OR_SKIP(r, 320, 240, o);
+  const Mesh mesh = test_mesh();
+  const Camera cam = Camera::framing(bounding_box(mesh.positions), 0.6f, 0.35f);
+  std::vector<Tri> reversed = mesh.triangles;
+  for (Tri& t : reversed) std::swap(t[1], t[2]);
+  const std::vector<Vec3f> marker = {mesh.positions[0]};
+  const std::vector<Tri>* variants[2] = {&mesh.triangles, &reversed};
+  for (const std::vector<Tri>* tris : variants) {
+    r->set_mesh(mesh.vertex_count(), *tris, {}, {});
+    r->options().cull_closed = false;
+    EXPECT_FALSE(r->draw(mesh.positions, marker, cam).culled);
+    const RgbaImage all = r->read_pixels();
+    r->options().cull_closed = true;
+    EXPECT_TRUE(r->draw(mesh.positions, marker, cam).culled);
+    const RgbaImage culled = r->read_pixels();
+    std::size_t lit = 0;
+    for (std::size_t i = 0; i < all.pixels.size(); i += 4) lit += all.pixels[i] != culled.pixels[0];
+    EXPECT_GT(lit, all.pixels.size() / 40);
+    EXPECT_LE(pixels_differing(all, culled, 1), all.pixels.size() / 4 / 2000) << (tris == &reversed ? "inside out" : "outward");
+  }
+
+  std::vector<Tri> open;
+  for (const Tri& t : mesh.triangles)
+    if (mesh.positions[t[0]].z() < 0.2f) open.push_back(t);  // a bowl: its inside shows through the rim
+  r->set_mesh(mesh.vertex_count(), open, {}, {});
+  EXPECT_FALSE(r->draw(mesh.positions, {}, cam).culled);
+
+  r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
+  Camera inside = cam;
+  inside.distance = 0.05f;
+  inside.near_plane = 0.01f;
+  EXPECT_FALSE(r->draw(mesh.positions, {}, inside).culled);
+  EXPECT_EQ(r->validation_errors(), 0u);
+  EXPECT_EQ(r->validation_warnings(), 0u);
 }
 
 TEST(Renderer, RejectsBadInput) {
