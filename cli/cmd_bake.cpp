@@ -1,6 +1,9 @@
 // `boneless bake MESH --markers MAP.json -o RIG [--opt-level 0.03]`: builds the mean-value
 // hierarchy of a character (dissertation chapter 6) and writes the rig file.
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "cli/command.h"
 #include "cli/progress.h"
@@ -12,6 +15,24 @@
 
 namespace boneless::cli {
 namespace {
+
+// A texture file beside the mesh goes into the rig too, so the rig plays textured wherever it
+// is moved (the rig keeps only a path relative to the mesh otherwise). A missing or unreadable
+// file is a warning: the character then draws untextured.
+void embed_texture_file(Mesh& mesh, const std::filesystem::path& mesh_file) {
+  const std::string& ref = mesh.base_color_texture;
+  if (ref.empty() || !mesh.base_color_image.empty() || ref.rfind("embedded:", 0) == 0 || mesh.uvs.empty()) return;
+  const std::filesystem::path file = mesh_file.parent_path() / ref;
+  std::ifstream in(file, std::ios::binary);
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) bytes.clear();
+  if (bytes.empty()) {
+    std::fprintf(stderr, "boneless: warning: %s: texture '%s' not readable; the rig will draw untextured\n",
+                 mesh_file.string().c_str(), file.string().c_str());
+    return;
+  }
+  mesh.base_color_image = std::move(bytes);
+}
 
 struct BakeArgs {
   std::string mesh, markers, output;
@@ -31,7 +52,8 @@ Registration reg{{"bake", "bake a character's rig from a mesh and a marker map",
                     return std::function<int()>([a] {
                       if (!(a->opt_level > 0.0 && a->opt_level <= 1.0))
                         throw InputError("", "--opt-level", "must be in (0, 1], got " + std::to_string(a->opt_level));
-                      const Mesh mesh = read_mesh(a->mesh);
+                      Mesh mesh = read_mesh(a->mesh);
+                      embed_texture_file(mesh, a->mesh);
                       const MarkerMap map = read_marker_map(a->markers, mesh.vertex_count());
                       if (map.markers.empty()) throw InputError(a->markers, "", "the marker map has no markers");
                       std::vector<solver::MarkerBinding> bindings;

@@ -4,6 +4,7 @@
 // aligned to the mesh and every marker snapped to a vertex. Prints one line per marker with its
 // distance to the surface and flags, writes the marker map, and optionally a preview picture of
 // the mesh with the markers and their labels from the front and the side.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -22,7 +23,7 @@ namespace boneless::cli {
 namespace {
 
 struct MapOptions {
-  std::string mesh, clip, output, png, mesh_up = "+y", clip_up, group;
+  std::string mesh, clip, output, png, mesh_up = "+y", mesh_front, clip_up, group;
   std::int64_t frame = -1;
   int scan = 0;
   double too_far = 0.05;
@@ -41,6 +42,8 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                                    "try N evenly spaced frames (every marker valid) and keep the best fit (lowest RMS)");
                     sub.add_option("--png", o->png, "preview picture (front and side, labelled markers)");
                     sub.add_option("--mesh-up", o->mesh_up, "the mesh's up axis (default +y)");
+                    sub.add_option("--mesh-front", o->mesh_front,
+                                   "the direction the mesh's character faces (default +z; used to check left/right labels)");
                     sub.add_option("--clip-up", o->clip_up, "the clip's up axis (default: detected)");
                     sub.add_option("--too-far", o->too_far, "flag distance as a fraction of height (default 0.05)");
                     sub.add_option("--headings", o->headings, "heading candidates tried (default 12)");
@@ -59,6 +62,23 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       if (!mesh_up) throw InputError("", "--mesh-up", "expected x, y, z with an optional sign");
                       prep::MappingOptions opt;
                       opt.mesh_up = mesh_up->vector().cast<float>();
+                      // Facing: glTF's +z by default. A z-up mesh has no convention we can trust
+                      // (CesiumMan faces +x, Blender exports -y), so there the left/right check of
+                      // the labels is off unless --mesh-front says, and the preview looks along -y.
+                      Vec3f preview_front = opt.mesh_front;
+                      if (!o->mesh_front.empty()) {
+                        const auto mesh_front = mocap::parse_axis(o->mesh_front);
+                        if (!mesh_front) throw InputError("", "--mesh-front", "expected x, y, z with an optional sign");
+                        opt.mesh_front = preview_front = mesh_front->vector().cast<float>();
+                        if (std::abs(opt.mesh_front.dot(opt.mesh_up)) > 0.5f)
+                          throw InputError("", "--mesh-front", "'" + o->mesh_front + "' is parallel to the mesh's up axis '" +
+                                                                   o->mesh_up + "'");
+                      } else if (std::abs(opt.mesh_up.dot(opt.mesh_front)) > 0.5f) {
+                        opt.use_side_labels = false;
+                        preview_front = Vec3f(0.0f, -1.0f, 0.0f);
+                        std::printf("the mesh's up axis is its default facing (+z): left/right labels not checked; give "
+                                    "--mesh-front to check them\n");
+                      }
                       if (!o->clip_up.empty()) {
                         const auto a = mocap::parse_axis(o->clip_up);
                         if (!a) throw InputError("", "--clip-up", "expected x, y, z with an optional sign");
@@ -147,6 +167,7 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                             pm.push_back({m.name, mesh.positions[m.vertex], m.too_far || m.shared_vertex});
                         prep::PreviewOptions po;
                         po.up = opt.mesh_up;
+                        po.front = preview_front;
                         Mesh part;  // only the part mapped onto: helper geometry would hide it
                         part.positions = mesh.positions;
                         for (std::uint32_t f : r.target_triangles) part.triangles.push_back(mesh.triangles[f]);

@@ -91,6 +91,42 @@ TEST(Cli, FailedWriteKeepsExistingOutput) {
   EXPECT_EQ(test::read_text(out), "precious\n");
 }
 
+TEST(Cli, MapZUpMeshWritesPreviewAndRefusesParallelFront) {
+  BONELESS_REQUIRE_DATA("gltf/CesiumMan.glb");
+  BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
+  auto dir = temp_dir();
+  const std::string mesh = quote(test::data_file("gltf/CesiumMan.glb")), clip = quote(test::data_file("c3d/cmu/85_02.c3d"));
+  // CesiumMan's mesh is z-up: the default facing (+z) is its up axis, which once failed an
+  // internal assertion in the preview.
+  auto r = run_command(kExe + " map " + mesh + " " + clip + " --mesh-up +z -o " + quote(dir / "cm.json") + " --png " +
+                       quote(dir / "cm.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(dir / "cm.png"), 1000u);
+  EXPECT_NE(r.out.find("--mesh-front"), std::string::npos) << r.out;
+  auto facing = run_command(kExe + " map " + mesh + " " + clip + " --mesh-up +z --mesh-front +x -o " + quote(dir / "cm2.json"));
+  EXPECT_EQ(facing.exit_code, 0) << facing.err;
+  auto parallel = run_command(kExe + " map " + mesh + " " + clip + " --mesh-up +z --mesh-front -z -o " + quote(dir / "cm3.json"));
+  EXPECT_EQ(parallel.exit_code, 2);
+  EXPECT_NE(parallel.err.find("--mesh-front"), std::string::npos) << parallel.err;
+  EXPECT_EQ(std::count(parallel.err.begin(), parallel.err.end(), '\n'), 1) << parallel.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "cm3.json"));
+}
+
+TEST(Cli, BakeCarriesAnExternalTextureFileIntoTheRig) {
+  BONELESS_REQUIRE_DATA("gltf/Fox_separate/Fox.gltf");
+  auto dir = temp_dir();
+  const std::string mesh = quote(test::data_file("gltf/Fox_separate/Fox.gltf"));
+  auto s = run_command(kExe + " markers suggest " + mesh + " --count 20 -o " + quote(dir / "fox.json"));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  auto b = run_command(kExe + " bake " + mesh + " --markers " + quote(dir / "fox.json") + " -o " + quote(dir / "fox.rig"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // The PNG's bytes are inside the rig, so the rig plays textured wherever it is moved.
+  const std::string rig = test::read_text(dir / "fox.rig");
+  const std::string png = test::read_text(test::data_file("gltf/Fox_separate/Texture.png"));
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_NE(rig.find(png), std::string::npos);
+}
+
 TEST(Cli, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_command(kExe + " frobnicate").exit_code, 2);
   EXPECT_EQ(run_command(kExe + " inspect --bogus x").exit_code, 2);
