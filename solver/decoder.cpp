@@ -140,18 +140,43 @@ const EncodedSet& Decoder::full_encoding() {
       pool_->parallel_for(f.size(), 4096, body);
     else
       body(0, f.size());
-    // Colours for Gauss-Seidel: every hierarchy level is an independent set of the full mesh
-    // too (collapses never remove an edge between two surviving vertices, so two vertices
-    // adjacent here would have been adjacent when their level was removed). Coarsest first,
-    // as in the decode; the base vertices (markers included: a freed marker relaxes), which may
-    // touch each other, go first and serially. Each colour keeps its own compact copy of the
+    // Colours for Gauss-Seidel: a greedy colouring of the full mesh in vertex order, so no two
+    // vertices of one colour are neighbours and a colour relaxes in place, in parallel and
+    // deterministically. About 7 colours, so a sweep costs 7 dispatches (colouring by hierarchy
+    // level, which is also valid, gave 31 at 100K, most of them small: on 2 threads the barriers
+    // cost more than the arithmetic, and a descheduled worker stalls each one). Markers are
+    // coloured too: a freed marker relaxes. Each colour keeps its own compact copy of the
     // encodings so a sweep streams through memory.
-    const Hierarchy& h = rig_->hierarchy;
-    std::vector<std::vector<std::uint32_t>> groups{h.base};
-    for (std::size_t l = h.levels.size(); l-- > 0;) groups.push_back(h.levels[l].vertices);
+    std::vector<std::vector<std::uint32_t>> groups;
+    {
+      // Neighbours both ways: a ring that lists u for v while u's ring lacks v (open or odd
+      // rings) must still keep u and v apart, since relaxing v reads u.
+      const std::size_t n = f.size();
+      std::vector<std::uint32_t> start(n + 1, 0), adj;
+      for (std::size_t v = 0; v < n; ++v)
+        for (std::uint32_t o = f.offsets[v]; o < f.offsets[v + 1]; ++o) ++start[v + 1], ++start[f.ring[o] + 1];
+      for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+      adj.resize(start[n]);
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t v = 0; v < n; ++v)
+        for (std::uint32_t o = f.offsets[v]; o < f.offsets[v + 1]; ++o)
+          adj[fill[v]++] = f.ring[o], adj[fill[f.ring[o]]++] = std::uint32_t(v);
+      constexpr std::uint8_t kUncoloured = 0xff;
+      std::vector<std::uint8_t> colour(n, kUncoloured);
+      for (std::size_t v = 0; v < n; ++v) {
+        std::uint64_t used = 0;
+        for (std::uint32_t o = start[v]; o < start[v + 1]; ++o)
+          if (colour[adj[o]] != kUncoloured) used |= std::uint64_t(1) << colour[adj[o]];
+        std::uint8_t c = 0;
+        while (used & (std::uint64_t(1) << c)) ++c;
+        BONELESS_ASSERT(c < 64, "relaxation colouring: more than 63 neighbours");
+        colour[v] = c;
+        if (groups.size() <= c) groups.resize(std::size_t(c) + 1);
+        groups[c].push_back(std::uint32_t(v));
+      }
+    }
     relax_sets_.clear();
-    for (std::vector<std::uint32_t>& group : groups) {
-      std::sort(group.begin(), group.end());
+    for (const std::vector<std::uint32_t>& group : groups) {  // each in vertex order
       RelaxSet rs;
       for (std::uint32_t v : group) {
         if (f.kinds[v] == EncodingKind::kNone) continue;
@@ -174,7 +199,7 @@ void Decoder::relax(int sweeps) {
     for (std::size_t g = 0; g < relax_sets_.size(); ++g) {
       const EncodedSet& set = relax_sets_[g].set;
       const std::vector<float>& weight = relax_sets_[g].weight;
-      // In place: a colour never reads its own vertices (the base colour runs serially).
+      // In place: a colour never reads its own vertices.
       auto body = [&](std::size_t b, std::size_t e) {
         Vec3d* pos = x_.data();
         for (std::size_t k = b; k < e; ++k) {
@@ -186,10 +211,7 @@ void Decoder::relax(int sweeps) {
           pos[v] += (omega * double(weight[k])) * (f - pos[v]);
         }
       };
-      if (g > 0)
-        run_split(set.size(), body);
-      else
-        body(0, set.size());
+      run_split(set.size(), body);
     }
   }
 }

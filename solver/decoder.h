@@ -31,7 +31,7 @@ struct DecoderSettings {
   bool warm_start = true;    // also try the previous frame's pose as the Gauss-Newton start
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
   // Gauss-Seidel sweeps v_i <- F_i(V) with the full-resolution encoding after the last level,
-  // coloured by hierarchy level (so parallel and deterministic): they damp the error that
+  // over a greedy colouring of the mesh (so parallel and deterministic): they damp the error that
   // vertex splits leave (about one level pass each; each sweep roughly halves G). < 0: a fixed
   // budget of kRelaxBudget vertex updates per frame, at least 2 and at most 8 sweeps: 2 from
   // 60K vertices up (real time at 100K), 8 below 15K. Not more: on CesiumMan the converged
