@@ -79,7 +79,8 @@ void write_stats_json(const std::filesystem::path& path, const std::vector<Frame
   for (const auto& f : frames) {
     nlohmann::json e = {{"frame", f.frame},         {"source_ms", f.source_ms}, {"wait_ms", f.wait_ms},
                         {"normals_ms", f.normals_ms}, {"render_ms", f.render_ms}, {"output_ms", f.output_ms},
-                        {"total_ms", f.total_ms},   {"dropped", f.dropped},     {"late", f.late}};
+                        {"present_wait_ms", f.present_wait_ms}, {"total_ms", f.total_ms},
+                        {"dropped", f.dropped},       {"late", f.late}};
     nlohmann::json src = nlohmann::json::object();
     for (const auto& [name, ms] : f.source_timings) src[name] = ms;
     e["source"] = src;

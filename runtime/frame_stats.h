@@ -15,7 +15,9 @@ struct FrameStats {
   double source_ms = 0;      // FrameSource::produce on the worker (stream + decode ...)
   double wait_ms = 0;        // main thread waiting for the worker (decode not hidden by render)
   double normals_ms = 0;     // upload + normals in Renderer::draw
-  double render_ms = 0;      // the rest of Renderer::draw (GPU wait, record, submit, present)
+  double render_ms = 0;      // the rest of Renderer::draw (GPU wait, record, submit, present),
+                             // without present_wait_ms
+  double present_wait_ms = 0;  // real time: the finished frame held back until its due time
   double output_ms = 0;      // read-back + on_frame callback (render to file)
   double total_ms = 0;       // wall time since the previous frame was shown
   std::size_t dropped = 0;   // clip frames skipped just before this one (real-time catch-up)

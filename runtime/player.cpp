@@ -255,7 +255,10 @@ PlaybackSummary Player::run() {
       outstanding = true;
     }
 
-    if (options_.real_time) std::this_thread::sleep_until(due(frame));
+    // Render now, show at the due time: the renderer holds the finished frame back until then
+    // (present_not_before), so a frame may take up to the rest of this period plus the next one
+    // before it is late, and it is never shown early.
+    if (options_.real_time) renderer_.present_not_before(due(frame));
     if (options_.overlay) {
       FrameStats shown = stats_.empty() ? st : stats_.back();  // timings known so far
       shown.frame = frame;
@@ -266,7 +269,8 @@ PlaybackSummary Player::run() {
     // presented) after that, the previous frame stayed on screen one period too long.
     if (options_.real_time && !paused_ && !step_ && Clock::now() > due(frame + 1)) st.late = true;
     st.normals_ms = ft.normals_ms;
-    st.render_ms = ft.total_ms - ft.normals_ms;
+    st.render_ms = ft.total_ms - ft.normals_ms - ft.present_wait_ms;  // holding back is not rendering
+    st.present_wait_ms = ft.present_wait_ms;
     if (!ft.presented) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // minimised
     have_frame = true;
 

@@ -15,6 +15,7 @@
 // Not thread-safe: use from one thread (GLFW requires the main thread for the window).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -71,6 +72,7 @@ struct FrameTimings {
   double total_ms = 0;    // the whole draw() call
   bool presented = true;  // false when skipped (window minimised / swapchain being recreated)
   bool culled = false;    // the character's back faces were culled (RendererOptions::cull_closed)
+  double present_wait_ms = 0;  // held back for present_not_before() (included in total_ms)
 };
 
 // Keys the window reports to the player (GLFW key codes are not exposed).
@@ -95,6 +97,10 @@ class Renderer {
   // Draws one frame: positions (vertex_count of them) and markers (world points, may be empty).
   // Throws std::invalid_argument on a wrong position count.
   virtual FrameTimings draw(std::span<const Vec3f> positions, std::span<const Vec3f> markers, const Camera& camera) = 0;
+  // The next draw() renders at once but does not put its frame on screen (window) or return
+  // (offscreen) before `time`: a real-time player submits early and the frame still appears at
+  // its due time, so a slow frame has more than one period to finish. Applies to one draw.
+  virtual void present_not_before(std::chrono::steady_clock::time_point time) = 0;
   // Text drawn at the top left of the following frames (ASCII, '\n' separates lines).
   virtual void set_overlay_text(const std::string& text) = 0;
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 
 #include "runtime/face_culling.h"
 #include "runtime/overlay_text.h"
@@ -479,6 +480,7 @@ FrameTimings RendererBase::draw(std::span<const Vec3f> positions, std::span<cons
   std::optional<TargetImage> target = acquire(slot);
   t.wait_ms = ms_since(t0);
   if (!target) {
+    present_time_.reset();
     t.presented = false;
     t.total_ms = ms_since(t0);
     return t;
@@ -537,7 +539,10 @@ FrameTimings RendererBase::draw(std::span<const Vec3f> positions, std::span<cons
   vk_check(vkQueueSubmit2(ctx_->queue(), 1, &submit, fences_[slot]), "vkQueueSubmit2");
   last_slot_ = slot;
   slot_ = (slot + 1) % kFramesInFlight;
+  present_wait_ms_ = 0;
   after_submit(slot, *target);
+  wait_for_present_time();  // offscreen, or a target that did not (no-op if it did)
+  t.present_wait_ms = present_wait_ms_;
   t.record_ms = ms_since(t2);
   t.total_ms = ms_since(t0);
   return t;
@@ -659,6 +664,14 @@ void RendererBase::record(VkCommandBuffer cmd, int slot, const TargetImage& targ
   vkCmdEndRendering(cmd);
   end_target(cmd, slot, target);
   vk_check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
+}
+
+void RendererBase::wait_for_present_time() {
+  if (!present_time_) return;
+  const auto t0 = Clock::now();
+  std::this_thread::sleep_until(*present_time_);
+  present_time_.reset();
+  present_wait_ms_ = ms_since(t0);
 }
 
 void RendererBase::finish() {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -38,6 +39,7 @@ class RendererBase : public Renderer {
   void set_ground_height(float y) override { ground_y_ = y; }
   FrameTimings draw(std::span<const Vec3f> positions, std::span<const Vec3f> markers, const Camera& camera) override;
   void set_overlay_text(const std::string& text) override { overlay_text_ = text; }
+  void present_not_before(std::chrono::steady_clock::time_point time) override { present_time_ = time; }
   void finish() override;
   std::uint32_t width() const override { return extent_.width; }
   std::uint32_t height() const override { return extent_.height; }
@@ -68,6 +70,10 @@ class RendererBase : public Renderer {
   virtual void end_target(VkCommandBuffer cmd, int slot, const TargetImage& image) = 0;
   // After the submit (present for the window).
   virtual void after_submit(int slot, const TargetImage& image) {}
+
+  // Sleeps until the time given to present_not_before() (once per draw; later calls return at
+  // once). Targets call it just before the frame reaches the screen; draw() calls it last.
+  void wait_for_present_time();
 
   VkContext& ctx() { return *ctx_; }
   VkDevice device() const { return ctx_->device(); }
@@ -123,6 +129,8 @@ class RendererBase : public Renderer {
   std::optional<float> ground_y_;
   float ground_half_extent_ = 0, shadow_falloff_ = 0;
   std::string overlay_text_;
+  std::optional<std::chrono::steady_clock::time_point> present_time_;
+  double present_wait_ms_ = 0;
 };
 
 }  // namespace boneless::runtime

@@ -309,7 +309,8 @@ class WindowRenderer final : public RendererBase {
   }
 
   // MIT-SHM present: waits for this frame, copies it into the shared XImage (after the server
-  // has finished reading the previous one) and hands it to the server.
+  // has finished reading the previous one) and, at the present_not_before() time, hands it to
+  // the server.
   void present_shm(int slot) {
     vk_check(vkWaitForFences(device(), 1, &fences_[slot], VK_TRUE, UINT64_MAX), "vkWaitForFences");
     Display* dpy = glfwGetX11Display();
@@ -318,6 +319,7 @@ class WindowRenderer final : public RendererBase {
     const std::size_t row = std::size_t(extent_.width) * 4;
     for (std::uint32_t y = 0; y < extent_.height; ++y)
       std::memcpy(shm_image_->data + std::size_t(y) * shm_image_->bytes_per_line, src + y * row, row);
+    wait_for_present_time();
     XShmPutImage(dpy, glfwGetX11Window(window_), shm_gc_, shm_image_, 0, 0, 0, 0, extent_.width, extent_.height,
                  False);
     XFlush(dpy);
@@ -359,6 +361,7 @@ class WindowRenderer final : public RendererBase {
       }
       capture_requested_ = capturing_ = false;
     }
+    wait_for_present_time();  // the GPU keeps rendering meanwhile
     VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     present.waitSemaphoreCount = 1;
     present.pWaitSemaphores = &rendered_[image.index];
