@@ -1,6 +1,9 @@
 #include "cli/playback.h"
 
 #include <malloc.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cstdio>
@@ -57,6 +60,25 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
   return source;
 }
 
+namespace {
+
+// Real-time window playback: lock the process's pages and have every later mapping populated
+// when it is made (mlockall MCL_FUTURE). lavapipe's submission thread grows its malloc arena by
+// about 17 MB at some random frame after start (measured with perf: ~4300 page faults in 50 ms,
+// in its JIT vertex code and sysmalloc); in this VM each fault costs 10-20 us, so that frame took
+// 60-120 ms and, landing after the warm-up, dropped 2-4 frames. Populated at mapping time the
+// same growth costs a few ms (faults per run 37K -> 10K, first frame 160-220 -> 110-150 ms).
+// Only where a memory-lock limit cannot make later allocations fail: no limit, or root (which
+// normally holds CAP_IPC_LOCK; without it mlockall fails at once and nothing changes).
+void lock_pages_for_real_time() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_MEMLOCK, &limit) != 0) return;
+  if (limit.rlim_cur != RLIM_INFINITY && geteuid() != 0) return;
+  mlockall(MCL_CURRENT | MCL_FUTURE);  // best effort: on failure nothing is locked
+}
+
+}  // namespace
+
 PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) {
   const solver::Rig& rig = source.rig();
   // lavapipe allocates and frees multi-megabyte blocks every frame (vertex and binning storage);
@@ -66,6 +88,7 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   // 50K character, 1280x720, 28 fps in every run instead of 6-28).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  if (request.target == runtime::RenderTarget::kWindow && request.real_time) lock_pages_for_real_time();
 
   runtime::RendererOptions ro;
   ro.vsync = request.vsync;
