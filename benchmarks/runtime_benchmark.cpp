@@ -34,6 +34,7 @@ void BM_RenderFrame(benchmark::State& state) {
   RendererOptions o;
   o.normals = state.range(1) ? NormalsMode::kCompute : NormalsMode::kCpu;
   o.readback = state.range(2) != 0;
+  o.cull_closed = state.range(3) != 0;  // the capsules are closed: back faces culled
   std::unique_ptr<Renderer> r;
   try {
     r = Renderer::create(RenderTarget::kOffscreen, 1280, 720, o);
@@ -56,13 +57,15 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(mesh.vertex_count());
   state.counters["normals_ms"] = normals_ms / std::max(frame, 1);
 }
+// Args: triangles, compute-shader normals, read-back, back faces culled.
 BENCHMARK(BM_RenderFrame)
-    ->ArgsProduct({{10000, 100000}, {0, 1}, {0}})
+    ->ArgsProduct({{10000, 100000}, {0, 1}, {0}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();
-BENCHMARK(BM_RenderFrame)->ArgsProduct({{10000}, {0}, {1}})->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
-BENCHMARK(BM_RenderFrame)->ArgsProduct({{1000000}, {0, 1}, {0}})->Unit(benchmark::kMillisecond)->Iterations(12)->UseRealTime();
+BENCHMARK(BM_RenderFrame)->ArgsProduct({{100000}, {0}, {0}, {0}})->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_RenderFrame)->ArgsProduct({{10000}, {0}, {1}, {1}})->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_RenderFrame)->ArgsProduct({{1000000}, {0, 1}, {0}, {1}})->Unit(benchmark::kMillisecond)->Iterations(12)->UseRealTime();
 
 void BM_CpuNormals(benchmark::State& state) {
   const Mesh mesh = make_humanoid(static_cast<std::size_t>(state.range(0)));
