@@ -2,6 +2,8 @@
 #include "runtime/face_culling.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +25,25 @@ bool closed_and_oriented(std::span<const Tri> triangles) {
     if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;  // boundary or flipped neighbour
   }
   return true;
+}
+
+bool closed_and_oriented(std::span<const Tri> triangles, std::span<const Vec3f> positions) {
+  // Weld: vertices sorted by their position bits, each mapped to the first of its run.
+  auto bits = [&](std::uint32_t v) {
+    std::array<std::uint32_t, 3> b;
+    std::memcpy(b.data(), positions[v].data(), sizeof b);
+    return b;
+  };
+  std::vector<std::uint32_t> order(positions.size());
+  for (std::uint32_t v = 0; v < order.size(); ++v) order[v] = v;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return bits(a) < bits(b); });
+  std::vector<std::uint32_t> weld(positions.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    weld[order[i]] = i > 0 && bits(order[i]) == bits(order[i - 1]) ? weld[order[i - 1]] : order[i];
+  std::vector<Tri> welded(triangles.begin(), triangles.end());
+  for (Tri& t : welded)
+    for (std::uint32_t& v : t) v = weld[v];
+  return closed_and_oriented(welded);
 }
 
 double signed_volume6(std::span<const Vec3f> positions, std::span<const Tri> triangles) {

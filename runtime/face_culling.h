@@ -14,6 +14,11 @@ namespace boneless::runtime {
 // or flipped neighbour). Degenerate triangles (a repeated index) make it false. Empty: false.
 bool closed_and_oriented(std::span<const Tri> triangles);
 
+// The same test after welding vertices at bit-identical positions: a mesh split at UV or normal
+// seams (the renderer draws the file's split vertices) is closed when its welded surface is.
+// positions: one per vertex, every index valid.
+bool closed_and_oriented(std::span<const Tri> triangles, std::span<const Vec3f> positions);
+
 // Six times the signed volume enclosed by the triangles: positive when they wind counter-
 // clockwise seen from outside (outward normals), negative when inside out. Indices must be valid.
 double signed_volume6(std::span<const Vec3f> positions, std::span<const Tri> triangles);

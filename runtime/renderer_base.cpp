@@ -432,7 +432,7 @@ void RendererBase::set_mesh(std::size_t vertex_count, std::span<const Tri> trian
   vertex_count_ = vertex_count;
   index_count_ = triangles.size() * 3;
   ground_half_extent_ = 0;
-  closed_ = closed_and_oriented(triangles);
+  closed_ = closed_and_oriented(triangles);  // split at seams: tested again welded at the first draw
   winding_ = 0;
 }
 
@@ -550,12 +550,13 @@ FrameTimings RendererBase::draw(std::span<const Vec3f> positions, std::span<cons
 
 VkPipeline RendererBase::choose_mesh_pipeline(std::span<const Vec3f> positions, const BoundingBox& box,
                                               const Camera& camera) {
-  if (!closed_ || !options_.cull_closed) return mesh_pipeline_;
-  if (winding_ == 0) {  // once per mesh: deformation keeps a closed surface's orientation
-    const double v = signed_volume6(positions, normals_.triangles());
+  if (!options_.cull_closed) return mesh_pipeline_;
+  if (winding_ == 0) {  // once per mesh: deformation keeps a closed surface closed and its orientation
+    if (!closed_) closed_ = closed_and_oriented(normals_.triangles(), positions);
+    const double v = closed_ ? signed_volume6(positions, normals_.triangles()) : 0.0;
     winding_ = v > 0 ? 1 : v < 0 ? -1 : 2;
   }
-  if (winding_ == 2) return mesh_pipeline_;  // flat: no outside to tell
+  if (winding_ == 2) return mesh_pipeline_;  // open, or flat: no outside to tell
   // From inside (a camera zoomed into the character), or with the near plane cutting into it,
   // back faces are what is visible. The box is sampled and may miss extreme vertices: within a
   // grown box (5 % of its diagonal plus the near distance) counts as inside.

@@ -123,8 +123,8 @@ class RendererBase : public Renderer {
   bool has_texture_ = false;
   Buffer indices_, uvs_, adjacency_;
   std::size_t vertex_count_ = 0, index_count_ = 0;
-  bool closed_ = false;  // closed_and_oriented(triangles) of the mesh
-  int winding_ = 0;      // closed mesh: 1 outward, -1 inside out, 2 no volume, 0 not known yet
+  bool closed_ = false;  // closed_and_oriented(triangles), or welded at the first draw
+  int winding_ = 0;      // 1 closed outward, -1 closed inside out, 2 open or no volume, 0 not known yet
   VertexNormals normals_;
   std::optional<float> ground_y_;
   float ground_half_extent_ = 0, shadow_falloff_ = 0;

@@ -315,6 +315,16 @@ TEST(Renderer, ReadbackOnlyWhenAsked) {
   EXPECT_EQ(r->validation_errors() + r->validation_warnings(), 0u);
 }
 
+// The mesh with every other triangle moved onto copies of its vertices (same positions).
+Mesh split_every_other_triangle(const Mesh& mesh) {
+  Mesh m = mesh;
+  const auto n = static_cast<std::uint32_t>(mesh.vertex_count());
+  m.positions.insert(m.positions.end(), mesh.positions.begin(), mesh.positions.end());
+  for (std::size_t f = 0; f < m.triangles.size(); f += 2)
+    for (std::uint32_t& v : m.triangles[f]) v += n;
+  return m;
+}
+
 // Back-face culling (face_culling.h): only a closed, consistently oriented surface qualifies.
 TEST(FaceCulling, ClosedAndOrientedOnlyForWatertightConsistentMeshes) {
   const Mesh sphere = test_mesh();
@@ -339,6 +349,15 @@ TEST(FaceCulling, ClosedAndOrientedOnlyForWatertightConsistentMeshes) {
   EXPECT_FALSE(closed_and_oriented(doubled));
   EXPECT_FALSE(closed_and_oriented({}));
   EXPECT_FALSE(closed_and_oriented(std::vector<Tri>{{0, 0, 1}}));
+
+  // Split at seams (as a file with UVs): every other triangle uses copies of its vertices.
+  const Mesh split = split_every_other_triangle(sphere);
+  EXPECT_FALSE(closed_and_oriented(split.triangles));
+  EXPECT_TRUE(closed_and_oriented(split.triangles, split.positions));
+  std::vector<Vec3f> moved_copy = split.positions;
+  moved_copy.back() += Vec3f(0.0f, 1e-3f, 0.0f);  // a copy no longer where its original is: a crack
+  EXPECT_FALSE(closed_and_oriented(split.triangles, moved_copy));
+  EXPECT_FALSE(closed_and_oriented(open, sphere.positions));
 }
 
 std::size_t pixels_differing(const RgbaImage& a, const RgbaImage& b, int tolerance) {
@@ -379,6 +398,16 @@ TEST(Renderer, BackFacesCulledOnlyWhereTheImageStaysTheSame) {
     EXPECT_GT(lit, all.pixels.size() / 40);
     EXPECT_LE(pixels_differing(all, culled, 1), all.pixels.size() / 4 / 2000) << (tris == &reversed ? "inside out" : "outward");
   }
+
+  // Split at seams: culled all the same, with the same image.
+  const Mesh split = split_every_other_triangle(mesh);
+  r->set_mesh(split.vertex_count(), split.triangles, {}, {});
+  r->options().cull_closed = false;
+  r->draw(split.positions, {}, cam);
+  const RgbaImage split_all = r->read_pixels();
+  r->options().cull_closed = true;
+  EXPECT_TRUE(r->draw(split.positions, {}, cam).culled);
+  EXPECT_LE(pixels_differing(split_all, r->read_pixels(), 1), split_all.pixels.size() / 4 / 2000);
 
   std::vector<Tri> open;
   for (const Tri& t : mesh.triangles)
