@@ -14,3 +14,17 @@ if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
 else()
   message(FATAL_ERROR "CHOLMOD not found: apt-get install libsuitesparse-dev")
 endif()
+
+# CAMD (constrained minimum degree, same package): the solver orders its fixed Hessian with it,
+# the nested-dissection separator constrained last.
+find_library(CAMD_LIBRARY camd)
+if(NOT CAMD_LIBRARY)
+  message(FATAL_ERROR "CAMD not found: apt-get install libsuitesparse-dev")
+endif()
+add_library(SuiteSparse::camd UNKNOWN IMPORTED)
+set_target_properties(SuiteSparse::camd PROPERTIES
+  IMPORTED_LOCATION "${CAMD_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
+if(SUITESPARSE_CONFIG_LIBRARY)
+  set_property(TARGET SuiteSparse::camd APPEND PROPERTY INTERFACE_LINK_LIBRARIES "${SUITESPARSE_CONFIG_LIBRARY}")
+endif()

@@ -11,4 +11,4 @@ add_library(boneless_solver STATIC
   laplacian_baseline.cpp)
 add_library(boneless::solver ALIAS boneless_solver)
 target_include_directories(boneless_solver PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(boneless_solver PUBLIC boneless::core)
+target_link_libraries(boneless_solver PUBLIC boneless::core PRIVATE SuiteSparse::camd)

@@ -8,10 +8,15 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+
+extern "C" {
+#include <camd.h>  // SuiteSparse's constrained minimum degree (libsuitesparse-dev)
+}
 
 namespace boneless::solver {
 namespace {
@@ -31,6 +36,19 @@ void run_chunks(ThreadPool* pool, std::size_t n, const std::function<void(std::s
     pool->parallel_for_affine(chunks, body);
   else
     body(0, chunks);
+}
+
+// Constrained minimum-degree order of symmetric `k` (CAMD): every vertex with last[v] != 0
+// after all others. Returns new position -> old index.
+std::vector<int> camd_order_with_last(const Eigen::SparseMatrix<double>& k, const std::vector<int>& last) {
+  BONELESS_ASSERT(k.isCompressed(), "CAMD needs a compressed matrix");
+  const int n = int(k.rows());
+  std::vector<int> p(static_cast<std::size_t>(n));
+  std::vector<double> control(CAMD_CONTROL), info(CAMD_INFO);
+  camd_defaults(control.data());
+  const int status = camd_order(n, k.outerIndexPtr(), k.innerIndexPtr(), p.data(), control.data(), info.data(), last.data());
+  BONELESS_ASSERT(status == CAMD_OK || status == CAMD_OK_BUT_JUMBLED, "CAMD ordering failed");
+  return p;
 }
 
 }  // namespace
@@ -94,21 +112,20 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   Eigen::SparseMatrix<double> id(n_, n_);
   id.setFromTriplets(diag.begin(), diag.end());
   k += id;
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(k);
-  BONELESS_ASSERT(llt.info() == Eigen::Success, "fixed Hessian factorisation failed");
-  // Keep the factor as plain arrays: the per-step solve runs x, y and z together (one pass over
-  // L instead of three), which halves its cost.
-  const Eigen::SparseMatrix<double> factor = llt.matrixL();
-  l_outer_.assign(factor.outerIndexPtr(), factor.outerIndexPtr() + n_ + 1);
-  l_inner_.assign(factor.innerIndexPtr(), factor.innerIndexPtr() + factor.nonZeros());
-  l_value_.assign(factor.valuePtr(), factor.valuePtr() + factor.nonZeros());
-  perm_.assign(llt.permutationP().indices().data(), llt.permutationP().indices().data() + n_);
+  factor_dissected(k, terms.vertices);
+  sep_a_.assign(n_ - split_s_, Vec3d::Zero());
+  sep_b_.assign(n_ - split_s_, Vec3d::Zero());
+  perm_work_.resize(n_);
   const std::size_t nm = marker_local_.size();
   kinv_e_.resize(n_, nm);
-  for (std::size_t j = 0; j < nm; ++j) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(n_);
-    e[marker_local_[j]] = 1.0;
-    kinv_e_.col(j) = llt.solve(e);
+  {
+    std::vector<Vec3d> e(n_, Vec3d::Zero()), col(n_);
+    for (std::size_t j = 0; j < nm; ++j) {
+      e[marker_local_[j]] = Vec3d::Constant(1.0);
+      solve_fixed_hessian(e, col, nullptr);
+      e[marker_local_[j]].setZero();
+      for (std::size_t i = 0; i < n_; ++i) kinv_e_(i, j) = col[i].x();
+    }
   }
   schur_.resize(nm, nm);
   for (std::size_t i = 0; i < nm; ++i)
@@ -223,28 +240,146 @@ double GaussNewtonSolver::residuals_and_gradient(ThreadPool* pool) {
   return std::accumulate(partial.begin(), partial.end(), 0.0);
 }
 
-void GaussNewtonSolver::solve_fixed_hessian(const std::vector<Vec3d>& b, std::vector<Vec3d>& x) {
+std::array<std::size_t, 3> GaussNewtonSolver::factor_in_order(const Eigen::SparseMatrix<double>& k,
+                                                               const std::vector<int>& order) {
+  perm_.assign(n_, 0);
+  for (std::size_t i = 0; i < n_; ++i) perm_[std::size_t(order[i])] = int(i);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p(static_cast<int>(n_));
+  for (std::size_t i = 0; i < n_; ++i) p.indices()[int(i)] = perm_[i];
+  Eigen::SparseMatrix<double> kp(k.rows(), k.cols());
+  kp = k.twistedBy(p);
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(kp);
+  BONELESS_ASSERT(llt.info() == Eigen::Success, "fixed Hessian factorisation failed");
+  // Keep the factor as plain arrays: the per-step solve runs x, y and z together (one pass over
+  // L instead of three), which halves its cost.
+  const Eigen::SparseMatrix<double> factor = llt.matrixL();
+  l_outer_.assign(factor.outerIndexPtr(), factor.outerIndexPtr() + n_ + 1);
+  l_inner_.assign(factor.innerIndexPtr(), factor.innerIndexPtr() + factor.nonZeros());
+  l_value_.assign(factor.valuePtr(), factor.valuePtr() + factor.nonZeros());
+  // Per column, where its separator rows start (rows are ascending within a column).
+  l_sep_.resize(n_);
+  std::array<std::size_t, 3> nnz{0, 0, 0};
+  for (std::size_t j = 0; j < n_; ++j) {
+    int q = l_outer_[j] + 1;
+    while (q < l_outer_[j + 1] && std::size_t(l_inner_[std::size_t(q)]) < split_s_) {
+      BONELESS_ASSERT(j >= split_b_ || std::size_t(l_inner_[std::size_t(q)]) < split_b_,
+                      "nested dissection: the halves of the factor are coupled");
+      ++q;
+    }
+    l_sep_[j] = q;
+    nnz[j < split_b_ ? 0 : j < split_s_ ? 1 : 2] += std::size_t(l_outer_[j + 1] - l_outer_[j]);
+  }
+  return nnz;
+}
+
+void GaussNewtonSolver::factor_dissected(const Eigen::SparseMatrix<double>& k, std::span<const std::uint32_t> vertex_ids) {
+  // One level of nested dissection, so the triangular solves split over two threads: the
+  // unknowns in vertex order (a Z-order curve, so each half is one region of the surface) are
+  // cut in two halves A and B; the vertices of A coupled to B in K form the separator S. K has
+  // no entry between A \ S and B, so neither has the factor: in the order A \ S, B, S,
+  // L = [L_A 0 0; 0 L_B 0; L_SA L_SB L_S], and L_A and L_B solve independently.
+  std::vector<int> by_id(n_);
+  std::iota(by_id.begin(), by_id.end(), 0);
+  std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return vertex_ids[std::size_t(a)] < vertex_ids[std::size_t(b)]; });
+  std::vector<std::size_t> rank(n_);
+  for (std::size_t i = 0; i < n_; ++i) rank[std::size_t(by_id[i])] = i;
+  auto factor_with_cut = [&](std::size_t cut) {
+    std::vector<int> last(n_, 0), side(n_, 0);
+    std::size_t na = 0, nb = 0;
+    for (std::size_t v = 0; v < n_; ++v) {
+      if (rank[v] >= cut) {
+        side[v] = 1, ++nb;
+        continue;
+      }
+      bool coupled = false;
+      for (Eigen::SparseMatrix<double>::InnerIterator it(k, Eigen::Index(v)); it && !coupled; ++it)
+        coupled = rank[std::size_t(it.row())] >= cut;
+      last[v] = coupled ? 1 : 0;
+      na += coupled ? 0 : 1;
+    }
+    if (na == 0 || nb == 0) std::fill(last.begin(), last.end(), 0), std::fill(side.begin(), side.end(), 0), na = n_, nb = 0;
+    // One constrained minimum-degree order (the separator last) keeps close to the fill of a
+    // global order; the halves are independent, so taking its first part as A then B (each in
+    // its own relative order) changes nothing in the factor.
+    const std::vector<int> p = camd_order_with_last(k, last);
+    std::vector<int> order;
+    for (int pass : {0, 1})
+      for (int v : p)
+        if (!last[std::size_t(v)] && side[std::size_t(v)] == pass) order.push_back(v);
+    for (int v : p)
+      if (last[std::size_t(v)]) order.push_back(v);
+    split_b_ = na;
+    split_s_ = na + nb;
+    return factor_in_order(k, order);
+  };
+  if (n_ < kDissectMin) {
+    factor_with_cut(n_);
+    return;
+  }
+  // The cut that minimises the solve's critical path, max(entries of A, entries of B) + entries
+  // of S, among nine around the middle (the separator's size depends on where the surface is
+  // cut; factoring a few thousand unknowns nine times costs milliseconds, once per decoder).
+  std::size_t best_cut = n_ / 2, best_path = std::numeric_limits<std::size_t>::max();
+  for (int step = -4; step <= 4; ++step) {
+    const std::size_t cut = std::size_t(std::int64_t(n_ / 2) + step * std::int64_t(n_ / 20));
+    const std::array<std::size_t, 3> nnz = factor_with_cut(cut);
+    const std::size_t path = std::max(nnz[0], nnz[1]) + nnz[2];
+    if (path < best_path) best_path = path, best_cut = cut;
+  }
+  factor_with_cut(best_cut);
+}
+
+void GaussNewtonSolver::solve_fixed_hessian(const std::vector<Vec3d>& b, std::vector<Vec3d>& x, ThreadPool* pool) {
   // K = P^T L L^T P: y = P b, L w = y, L^T y' = w, x = P^T y'. L is column-major, diagonal first.
   std::vector<Vec3d>& y = perm_work_;
-  for (std::size_t i = 0; i < n_; ++i) y[perm_[i]] = b[i];
+  for (std::size_t i = 0; i < n_; ++i) y[std::size_t(perm_[i])] = b[i];
   const int* outer = l_outer_.data();
   const int* inner = l_inner_.data();
+  const int* sep = l_sep_.data();
   const double* val = l_value_.data();
-  for (std::size_t j = 0; j < n_; ++j) {
+  const std::size_t s0 = split_s_;
+  // Forward, halves: a half's columns update its own rows in y and the separator rows in its own
+  // accumulator (the two halves never write the same memory).
+  auto forward = [&](std::size_t j0, std::size_t j1, std::vector<Vec3d>& acc) {
+    std::fill(acc.begin(), acc.end(), Vec3d::Zero());
+    for (std::size_t j = j0; j < j1; ++j) {
+      const Vec3d yj = y[j] / val[outer[j]];
+      y[j] = yj;
+      int p = outer[j] + 1;
+      for (; p < sep[j]; ++p) y[std::size_t(inner[p])] -= val[p] * yj;
+      for (; p < outer[j + 1]; ++p) acc[std::size_t(inner[p]) - s0] -= val[p] * yj;
+    }
+  };
+  // Backward, halves: rows of L^T gather from their own half and the (finished) separator.
+  auto backward = [&](std::size_t j0, std::size_t j1) {
+    for (std::size_t j = j1; j-- > j0;) {
+      Vec3d sum = y[j];
+      for (int p = outer[j] + 1; p < outer[j + 1]; ++p) sum -= val[p] * y[std::size_t(inner[p])];
+      y[j] = sum / val[outer[j]];
+    }
+  };
+  auto halves = [&](const std::function<void(int)>& half) {
+    if (pool && split_b_ > 0 && split_s_ > split_b_)
+      pool->parallel_for(2, 1, [&](std::size_t c0, std::size_t c1) {
+        for (std::size_t c = c0; c < c1; ++c) half(int(c));
+      });
+    else
+      half(0), half(1);
+  };
+  halves([&](int h) { h == 0 ? forward(0, split_b_, sep_a_) : forward(split_b_, s0, sep_b_); });
+  for (std::size_t i = s0; i < n_; ++i) y[i] += sep_a_[i - s0] + sep_b_[i - s0];
+  for (std::size_t j = s0; j < n_; ++j) {  // the separator, serially
     const Vec3d yj = y[j] / val[outer[j]];
     y[j] = yj;
-    for (int p = outer[j] + 1; p < outer[j + 1]; ++p) y[inner[p]] -= val[p] * yj;
+    for (int p = outer[j] + 1; p < outer[j + 1]; ++p) y[std::size_t(inner[p])] -= val[p] * yj;
   }
-  for (std::size_t j = n_; j-- > 0;) {
-    Vec3d sum = y[j];
-    for (int p = outer[j] + 1; p < outer[j + 1]; ++p) sum -= val[p] * y[inner[p]];
-    y[j] = sum / val[outer[j]];
-  }
-  for (std::size_t i = 0; i < n_; ++i) x[i] = y[perm_[i]];
+  backward(s0, n_);
+  halves([&](int h) { h == 0 ? backward(0, split_b_) : backward(split_b_, s0); });
+  for (std::size_t i = 0; i < n_; ++i) x[i] = y[std::size_t(perm_[i])];
 }
 
 bool GaussNewtonSolver::fixed_step(ThreadPool* pool) {
-  solve_fixed_hessian(grad_, dir_);
+  solve_fixed_hessian(grad_, dir_, pool);
   if (!fixed_markers_.empty()) {
     const std::size_t nf = fixed_markers_.size();
     Eigen::MatrixXd y(nf, 3);

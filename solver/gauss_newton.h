@@ -16,6 +16,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <array>
 #include <memory>
 #include <span>
 #include <vector>
@@ -73,7 +75,12 @@ class GaussNewtonSolver {
   double energy_local(const std::vector<Vec3d>& x, ThreadPool* pool);
   double residuals_and_gradient(ThreadPool* pool);
   bool fixed_step(ThreadPool* pool);
-  void solve_fixed_hessian(const std::vector<Vec3d>& b, std::vector<Vec3d>& x);
+  void solve_fixed_hessian(const std::vector<Vec3d>& b, std::vector<Vec3d>& x, ThreadPool* pool);
+  // Factors K in the given order (new position -> old index) into l_*, perm_ and l_sep_, with
+  // split_b_ / split_s_ already set; returns the factor's entries in A, B and S columns.
+  std::array<std::size_t, 3> factor_in_order(const Eigen::SparseMatrix<double>& k, const std::vector<int>& order);
+  // Chooses the dissection (see l_outer_) and factors K in it.
+  void factor_dissected(const Eigen::SparseMatrix<double>& k, std::span<const std::uint32_t> vertex_ids);
   bool exact_step();
 
   const EncodedSet& terms_;
@@ -82,8 +89,14 @@ class GaussNewtonSolver {
   std::vector<std::uint32_t> marker_local_;
   std::vector<std::uint8_t> is_marker_;
   std::vector<std::uint32_t> tr_offsets_, tr_slots_;  // ring slots that refer to each local vertex
-  // The fixed Hessian's Cholesky factor K = P^T L L^T P (L column-major, diagonal first).
-  std::vector<int> l_outer_, l_inner_, perm_;
+  // The fixed Hessian's Cholesky factor K = P^T L L^T P (L column-major, diagonal first), in
+  // nested-dissection order: columns [0, split_b_) and [split_b_, split_s_) are the two
+  // uncoupled halves, [split_s_, n) the separator; l_sep_[j] is where column j's separator
+  // rows start. sep_a_ / sep_b_: each half's forward updates of the separator.
+  static constexpr std::size_t kDissectMin = 256;  // below this, one AMD-ordered block
+  std::vector<int> l_outer_, l_inner_, perm_, l_sep_;
+  std::size_t split_b_ = 0, split_s_ = 0;
+  std::vector<Vec3d> sep_a_, sep_b_;
   std::vector<double> l_value_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> kinv_e_;  // K^-1 E, one column per marker
   Eigen::MatrixXd schur_;   // E^T K^-1 E

@@ -61,17 +61,22 @@ TEST(Decoder, RigidMotionReproducesTheMovedMeshOpen) {
 }
 
 TEST(Decoder, ThreadCountDoesNotChangeTheResult) {
-  const auto scene = test::make_humanoid_scene(5000);
-  const auto rig = bake(scene.mesh, scene.markers);
-  DecoderSettings one, two;
-  two.threads = 2;
-  Decoder a(rig, one), b(rig, two);
-  for (double t : {0.1, 0.3}) {
-    const auto targets = scene.targets(t);
-    a.decode(targets);
-    b.decode(targets);
-    ASSERT_EQ(a.positions().size(), b.positions().size());
-    for (std::size_t i = 0; i < a.positions().size(); ++i) ASSERT_EQ(a.positions()[i], b.positions()[i]) << i;
+  // 12K vertices: an optimisation level above GaussNewtonSolver::kDissectMin, so the two-thread
+  // triangular solves split over the dissected factor.
+  for (std::size_t vertices : {5000u, 12000u}) {
+    const auto scene = test::make_humanoid_scene(vertices);
+    const auto rig = bake(scene.mesh, scene.markers);
+    DecoderSettings one, two;
+    two.threads = 2;
+    Decoder a(rig, one), b(rig, two);
+    for (double t : {0.1, 0.3}) {
+      const auto targets = scene.targets(t);
+      a.decode(targets);
+      b.decode(targets);
+      ASSERT_EQ(a.positions().size(), b.positions().size());
+      for (std::size_t i = 0; i < a.positions().size(); ++i)
+        ASSERT_EQ(a.positions()[i], b.positions()[i]) << vertices << " vertices, vertex " << i;
+    }
   }
 }
 
