@@ -1,5 +1,7 @@
 #include "cli/clip_source.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -99,6 +101,22 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
     output_rate_ = rate_ / std::ceil(rate_ / options.max_output_fps - 1e-9);
   count_ = std::max<std::size_t>(1, std::size_t(double(end_ - first_) * output_rate_ / rate_));
 
+  if (options.upright) {
+    // The clip's up in model space, snapped to the nearest signed axis (a few degrees of fit
+    // rotation must not tilt the picture).
+    const Vec3d up = retargeter_->transform().rotation * retargeter_->up_axis().vector();
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::abs(up[a]) > std::abs(up[axis])) axis = a;
+    Vec3f snapped = Vec3f::Zero();
+    snapped[axis] = up[axis] < 0 ? -1.0f : 1.0f;
+    if (snapped != Vec3f::UnitY()) {
+      rotate_ = true;
+      output_rotation_ = Eigen::Quaternionf::FromTwoVectors(snapped, Vec3f::UnitY()).toRotationMatrix();
+      warnings_.push_back("the clip's up is the model's " + std::string(snapped[axis] < 0 ? "-" : "+") +
+                          char('x' + axis) + " axis: shown turned so it is up");
+    }
+  }
   // Camera and ground: the box of the targets over a sample of the frames, padded by the
   // character's own size (markers sit on the skin, the mesh reaches past them).
   const int samples = int(std::min<std::int64_t>(48, end_ - first_));
@@ -106,13 +124,15 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
     std::int64_t f = first_ + (end_ - first_ - 1) * s / std::max(1, samples - 1);
     retargeter_->read(f, frame_);
     for (std::size_t i = 0; i < frame_.targets.size(); ++i)
-      if (frame_.valid[i]) bounds_.extend(frame_.targets[i]);
+      if (frame_.valid[i]) bounds_.extend(output_rotation_ * frame_.targets[i]);
   }
-  BoundingBox rest = bounding_box(rig_->mesh.positions);
+  std::vector<Vec3f> rest_out(rig_->mesh.positions.size());
+  for (std::size_t i = 0; i < rest_out.size(); ++i) rest_out[i] = output_rotation_ * rig_->mesh.positions[i];
+  BoundingBox rest = bounding_box(rest_out);
   float lowest_rest_marker = std::numeric_limits<float>::infinity();
   for (std::size_t k = 0; k < rig_->marker_count(); ++k)
     if (binding_of_marker_[k] >= 0)
-      lowest_rest_marker = std::min(lowest_rest_marker, rig_->mesh.positions[rig_->marker_file_vertices[k]].y());
+      lowest_rest_marker = std::min(lowest_rest_marker, rest_out[rig_->marker_file_vertices[k]].y());
   ground_ = bounds_.empty() ? rest.min.y() : bounds_.min.y() - (lowest_rest_marker - rest.min.y());
   if (!bounds_.empty()) {
     Vec3f pad = Vec3f::Constant(0.05f * rest.diagonal());
@@ -150,6 +170,10 @@ void ClipSource::produce(std::size_t index, runtime::SourceFrame& out) {
   out.markers.clear();
   for (std::size_t k = 0; k < targets_.size(); ++k)
     if (valid_[k]) out.markers.push_back(targets_[k]);
+  if (rotate_) {
+    for (Vec3f& p : out.positions) p = output_rotation_ * p;
+    for (Vec3f& p : out.markers) p = output_rotation_ * p;
+  }
   out.timings_ms = {{"stream", stream_ms}, {"decode", report.ms_total}};
   DecodeRecord r{report.energy_opt, report.iterations, report.markers_free, report.fell_back};
   if (index < records_.size())

@@ -26,6 +26,10 @@ struct ClipSourceOptions {
   // smallest integer that brings it to this or below (60 Hz -> 30, 100 Hz -> 25), i.e. every
   // k-th clip frame, evenly spaced in time.
   double max_output_fps = 0;
+  // Turn the output so the clip's up (its gravity, carried into model space by the retargeter)
+  // is +y, the renderer's up, when it is another axis: a z-up character (CesiumMan) then stands
+  // on the ground instead of lying beside it. Off for exports, which keep model space.
+  bool upright = true;
 };
 
 // Per frame, what the decoder said (for --stats and the exit summary).
@@ -54,9 +58,11 @@ class ClipSource : public runtime::FrameSource {
   std::int64_t clip_frame(std::size_t index) const;
   void produce(std::size_t index, runtime::SourceFrame& out) override;
   BoundingBox bounds() const override { return bounds_; }
-  // Height of the floor in model space (+y up): the lowest the markers go, less how far the
+  // Height of the floor in the output frame (+y up): the lowest the markers go, less how far the
   // lowest marker sits above the mesh's lowest point at rest.
   float ground_height() const { return ground_; }
+  // Output frame <- model space: identity, or the quarter or half turn of ClipSourceOptions::upright.
+  const Eigen::Matrix3f& output_rotation() const { return output_rotation_; }
 
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::vector<DecodeRecord>& records() const { return records_; }
@@ -77,6 +83,8 @@ class ClipSource : public runtime::FrameSource {
   std::size_t matched_ = 0;
   BoundingBox bounds_;
   float ground_ = 0.0f;
+  Eigen::Matrix3f output_rotation_ = Eigen::Matrix3f::Identity();
+  bool rotate_ = false;
   std::vector<std::string> warnings_;
   std::vector<DecodeRecord> records_;
   mocap::RetargetFrame frame_;

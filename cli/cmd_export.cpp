@@ -32,6 +32,7 @@ Registration reg{{"export", "Export a decoded clip as a PC2 point cache or an OB
                       if (!pc2 && !obj_sequence)
                         throw InputError(o->output, "", "expected a .pc2 file or an OBJ pattern like frames_%05d.obj");
                       if (obj_sequence) runtime::expand_frame_pattern(o->output, 0);  // a bad pattern fails now
+                      o->request.upright = false;  // the cache keeps the mesh's own frame
                       auto source = make_clip_source(o->request);
                       const solver::Rig& rig = source->rig();
                       Mesh frame_mesh = rig.mesh;

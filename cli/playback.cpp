@@ -54,6 +54,7 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
   }
   options.output_fps = request.fps;
   options.max_output_fps = request.max_fps;
+  options.upright = request.upright;
   options.decoder.threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
   auto source = std::make_unique<ClipSource>(rig, request.clip, options);
   for (const auto& w : source->warnings()) std::fprintf(stderr, "boneless: warning: %s\n", w.c_str());

@@ -33,6 +33,7 @@ struct PlaybackRequest {
   double fps = 0;               // > 0: resample the clip to this rate
   double max_fps = 0;           // fps 0: play clips faster than this at an integer fraction of
                                 // their rate (see ClipSourceOptions::max_output_fps)
+  bool upright = true;          // see ClipSourceOptions::upright (exports turn it off)
   std::function<void(std::size_t, const runtime::RgbaImage&)> on_frame;
   std::function<void(std::size_t, std::size_t)> on_progress;
 };

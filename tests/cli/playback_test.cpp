@@ -3,7 +3,9 @@
 // reads with the expected size and frame count, and `demo` runs headless.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "cli/clip_source.h"
@@ -87,6 +89,39 @@ TEST(Playback, ExportedPointCacheIsWhatTheDecoderProduces) {
   Vec3f c0 = Vec3f::Zero(), c23 = Vec3f::Zero();
   for (std::size_t v = 0; v < cache.frames[0].size(); ++v) c0 += cache.frames[0][v], c23 += cache.frames[23][v];
   EXPECT_GT((c23 - c0).norm() / float(cache.frames[0].size()), 0.3f);
+}
+
+TEST(Playback, ZUpCharacterIsShownUprightAndExportedInItsOwnFrame) {
+  const Scene& s = scene();
+  // The same humanoid turned z-up (a quarter turn about x), baked with the same landmarks.
+  const Eigen::Matrix3f to_z_up = Eigen::AngleAxisf(float(M_PI / 2), Vec3f::UnitX()).toRotationMatrix();
+  Mesh zup = s.humanoid;
+  for (Vec3f& p : zup.positions) p = to_z_up * p;
+  std::vector<solver::MarkerBinding> bindings;
+  for (auto& [name, v] : humanoid_landmarks(s.humanoid)) bindings.push_back({name, v});
+  auto rig = std::make_shared<const solver::Rig>(solver::bake_rig(zup, bindings, {}));
+  auto extent = [](const std::vector<Vec3f>& p) {
+    BoundingBox b = bounding_box(p);
+    return Vec3f(b.max - b.min);
+  };
+  cli::ClipSourceOptions shown, exported;
+  shown.decoder.threads = exported.decoder.threads = 1;
+  exported.upright = false;
+  cli::ClipSource a(rig, s.clip, shown), b(rig, s.clip, exported);
+  EXPECT_TRUE(b.output_rotation().isIdentity());
+  runtime::SourceFrame fa, fb;
+  a.produce(5, fa);
+  b.produce(5, fb);
+  // Exported: the rig's own frame, tall along z. Shown: turned so the clip's up is +y.
+  const Vec3f eb = extent(fb.positions), ea = extent(fa.positions);
+  EXPECT_GT(eb.z(), 2.0f * eb.y());
+  EXPECT_GT(ea.y(), 2.0f * ea.z());
+  for (std::size_t v = 0; v < fa.positions.size(); v += 97)
+    EXPECT_LT((fa.positions[v] - a.output_rotation() * fb.positions[v]).norm(), 1e-5f) << v;
+  // The floor sits under the feet in the shown frame.
+  float lowest = fa.positions[0].y();
+  for (const Vec3f& p : fa.positions) lowest = std::min(lowest, p.y());
+  EXPECT_NEAR(a.ground_height(), lowest, 0.05f * ea.y());
 }
 
 TEST(Playback, RenderWritesAVideoOfTheClip) {
