@@ -188,12 +188,17 @@ TEST(Player, RealTimeIsNeverFasterThanTheClip) {
   player.run();
   const auto& stats = player.stats();
   ASSERT_GT(stats.size(), options.warmup_frames + 1);
-  // From the last warm-up frame on, showing frame k takes at least (k - k_w) / rate.
+  // The schedule starts when the last warm-up frame w begins; frame k is never shown before
+  // (k - k_w) / rate after that. The stats time frames from one shown frame to the next, and w
+  // was shown once drawn, so its own drawing time (it is due at once, nothing holds it back)
+  // goes on the shown side: from w's start to the last frame is at least the clip's time.
   const std::size_t w = options.warmup_frames - 1;
   double shown_s = 0.0;
   for (std::size_t i = w + 1; i < stats.size(); ++i) shown_s += stats[i].total_ms / 1000.0;
+  const FrameStats& sw = stats[w];
+  const double w_drawing_s = (sw.wait_ms + sw.normals_ms + sw.render_ms + sw.present_wait_ms + sw.output_ms) / 1000.0;
   const double clip_s = double(stats.back().frame - stats[w].frame) / 120.0;
-  EXPECT_GE(shown_s, clip_s - 5e-4) << stats.size() << " frames shown";
+  EXPECT_GE(shown_s + w_drawing_s, clip_s - 5e-4) << stats.size() << " frames shown";
 }
 
 }  // namespace
