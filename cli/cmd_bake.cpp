@@ -2,14 +2,14 @@
 // hierarchy of a character (dissertation chapter 6) and writes the rig file.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <string>
 
 #include "cli/command.h"
 #include "cli/progress.h"
 #include "core/error.h"
 #include "core/marker_map.h"
 #include "core/mesh_io.h"
+#include "core/text_reader.h"
 #include "solver/rig.h"
 #include "solver/rig_file.h"
 
@@ -23,15 +23,19 @@ void embed_texture_file(Mesh& mesh, const std::filesystem::path& mesh_file) {
   const std::string& ref = mesh.base_color_texture;
   if (ref.empty() || !mesh.base_color_image.empty() || ref.rfind("embedded:", 0) == 0 || mesh.uvs.empty()) return;
   const std::filesystem::path file = mesh_file.parent_path() / ref;
-  std::ifstream in(file, std::ios::binary);
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) bytes.clear();
+  std::string bytes;
+  std::string why = "empty file";
+  try {
+    bytes = detail::read_whole_file(file);
+  } catch (const InputError& e) {
+    why = e.reason();
+  }
   if (bytes.empty()) {
-    std::fprintf(stderr, "boneless: warning: %s: texture '%s' not readable; the rig will draw untextured\n",
-                 mesh_file.string().c_str(), file.string().c_str());
+    std::fprintf(stderr, "boneless: warning: %s: texture '%s' not readable (%s); the rig will draw untextured\n",
+                 mesh_file.string().c_str(), file.string().c_str(), why.c_str());
     return;
   }
-  mesh.base_color_image = std::move(bytes);
+  mesh.base_color_image.assign(bytes.begin(), bytes.end());
 }
 
 struct BakeArgs {

@@ -1,30 +1,24 @@
-# SuiteSparse 5.12 (Debian 12) ships no CMake package: make an imported target for CHOLMOD.
+# SuiteSparse 5.12 (Debian 12) ships no CMake package: make imported targets for the parts we
+# use. CHOLMOD: sparse Cholesky. CAMD (constrained minimum degree): the solver orders its fixed
+# Hessian with it, the nested-dissection separator constrained last.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-find_library(CHOLMOD_LIBRARY cholmod)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig)
-if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
-  add_library(SuiteSparse::cholmod UNKNOWN IMPORTED)
-  set_target_properties(SuiteSparse::cholmod PROPERTIES
-    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
+
+# suitesparse_target(NAME LIBRARY): SuiteSparse::<NAME> from lib<LIBRARY>, or a fatal error.
+function(suitesparse_target name library)
+  find_library(${name}_LIBRARY ${library})
+  if(NOT CHOLMOD_INCLUDE_DIR OR NOT ${name}_LIBRARY)
+    message(FATAL_ERROR "${name} not found: apt-get install libsuitesparse-dev")
+  endif()
+  add_library(SuiteSparse::${library} UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::${library} PROPERTIES
+    IMPORTED_LOCATION "${${name}_LIBRARY}"
     INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
   if(SUITESPARSE_CONFIG_LIBRARY)
-    set_property(TARGET SuiteSparse::cholmod APPEND PROPERTY INTERFACE_LINK_LIBRARIES "${SUITESPARSE_CONFIG_LIBRARY}")
+    set_property(TARGET SuiteSparse::${library} APPEND PROPERTY INTERFACE_LINK_LIBRARIES "${SUITESPARSE_CONFIG_LIBRARY}")
   endif()
-  set(BONELESS_HAVE_CHOLMOD ON)
-else()
-  message(FATAL_ERROR "CHOLMOD not found: apt-get install libsuitesparse-dev")
-endif()
+endfunction()
 
-# CAMD (constrained minimum degree, same package): the solver orders its fixed Hessian with it,
-# the nested-dissection separator constrained last.
-find_library(CAMD_LIBRARY camd)
-if(NOT CAMD_LIBRARY)
-  message(FATAL_ERROR "CAMD not found: apt-get install libsuitesparse-dev")
-endif()
-add_library(SuiteSparse::camd UNKNOWN IMPORTED)
-set_target_properties(SuiteSparse::camd PROPERTIES
-  IMPORTED_LOCATION "${CAMD_LIBRARY}"
-  INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
-if(SUITESPARSE_CONFIG_LIBRARY)
-  set_property(TARGET SuiteSparse::camd APPEND PROPERTY INTERFACE_LINK_LIBRARIES "${SUITESPARSE_CONFIG_LIBRARY}")
-endif()
+suitesparse_target(CHOLMOD cholmod)
+suitesparse_target(CAMD camd)
+set(BONELESS_HAVE_CHOLMOD ON)

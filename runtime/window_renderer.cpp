@@ -348,18 +348,7 @@ class WindowRenderer final : public RendererBase {
     if (capturing_) {
       // Rare (screenshots): wait for this frame and keep its pixels as RGBA.
       vk_check(vkWaitForFences(device(), 1, &fences_[slot], VK_TRUE, UINT64_MAX), "vkWaitForFences");
-      captured_.width = extent_.width;
-      captured_.height = extent_.height;
-      captured_.pixels.resize(std::size_t(extent_.width) * extent_.height * 4);
-      const auto* src = static_cast<const std::uint8_t*>(capture_.mapped);
-      const bool bgra = color_format_ == VK_FORMAT_B8G8R8A8_UNORM || color_format_ == VK_FORMAT_B8G8R8A8_SRGB;
-      for (std::size_t i = 0; i < captured_.pixels.size(); i += 4) {
-        captured_.pixels[i + 0] = src[i + (bgra ? 2 : 0)];
-        captured_.pixels[i + 1] = src[i + 1];
-        captured_.pixels[i + 2] = src[i + (bgra ? 0 : 2)];
-        captured_.pixels[i + 3] = 255;
-      }
-      capture_requested_ = capturing_ = false;
+      keep_capture(static_cast<const std::uint8_t*>(capture_.mapped));
     }
     wait_for_present_time();  // the GPU keeps rendering meanwhile
     VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};

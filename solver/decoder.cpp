@@ -142,9 +142,10 @@ const EncodedSet& Decoder::full_encoding() {
       body(0, f.size());
     // Colours for Gauss-Seidel: a greedy colouring of the full mesh in vertex order, so no two
     // vertices of one colour are neighbours and a colour relaxes in place, in parallel and
-    // deterministically. About 7 colours, so a sweep costs 7 dispatches (colouring by hierarchy
-    // level, which is also valid, gave 31 at 100K, most of them small: on 2 threads the barriers
-    // cost more than the arithmetic, and a descheduled worker stalls each one). Markers are
+    // deterministically. 6 or 7 colours on our meshes, so a sweep costs that many dispatches
+    // (colouring by hierarchy level, which is also valid, gave 31 at 100K, most of them small:
+    // on 2 threads the barriers cost more than the arithmetic, and a descheduled worker stalls
+    // each one). Markers are
     // coloured too: a freed marker relaxes. Each colour keeps its own compact copy of the
     // encodings so a sweep streams through memory.
     std::vector<std::vector<std::uint32_t>> groups;

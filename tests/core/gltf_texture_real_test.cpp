@@ -8,17 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "core/gltf_io.h"
+#include "support/run_command.h"
 #include "support/test_data.h"
 
 namespace boneless {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::vector<std::uint8_t> as_vector(std::string_view s) { return {s.begin(), s.end()}; }
 
@@ -38,7 +34,7 @@ TEST(GltfTextureReal, CesiumManKeepsItsEmbeddedJpeg) {
   const fs::path file = test::data_file("gltf/CesiumMan.glb");
   const GltfAsset a = read_gltf(file);
   EXPECT_EQ(a.mesh.base_color_texture, "embedded:0");
-  const std::string expected = glb_image_bytes(read_bytes(file), 0);
+  const std::string expected = glb_image_bytes(test::read_text(file), 0);
   ASSERT_FALSE(expected.empty());
   EXPECT_EQ(a.mesh.base_color_image, as_vector(expected));
   // A whole JPEG: start-of-image and end-of-image markers.
@@ -53,7 +49,7 @@ TEST(GltfTextureReal, FoxGlbEmbedsTheSameBytesAsItsSeparateTexture) {
   BONELESS_REQUIRE_DATA("gltf/Fox.glb");
   BONELESS_REQUIRE_DATA("gltf/Fox_separate/Texture.png");
   const GltfAsset glb = read_gltf(test::data_file("gltf/Fox.glb"));
-  EXPECT_EQ(glb.mesh.base_color_image, as_vector(read_bytes(test::data_file("gltf/Fox_separate/Texture.png"))));
+  EXPECT_EQ(glb.mesh.base_color_image, as_vector(test::read_text(test::data_file("gltf/Fox_separate/Texture.png"))));
   const GltfAsset sep = read_gltf(test::data_file("gltf/Fox_separate/Fox.gltf"));
   EXPECT_EQ(sep.mesh.base_color_texture, "Texture.png");
   EXPECT_TRUE(sep.mesh.base_color_image.empty()) << "an external texture stays a path";

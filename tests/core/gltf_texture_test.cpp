@@ -12,16 +12,12 @@
 
 #include "core/error.h"
 #include "core/gltf_io.h"
+#include "support/run_command.h"
 
 namespace boneless {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::vector<std::uint8_t> as_vector(std::string_view s) { return {s.begin(), s.end()}; }
 
@@ -123,11 +119,11 @@ TEST(GltfTexture, WriteEmbedsTheImageAndReadsItBack) {
     EXPECT_EQ(a.mesh.positions, m.positions) << name;
   }
   // Bytes that are neither PNG nor JPEG are refused, and the existing file stays as it was.
-  const std::string before = read_bytes(dir / "out.glb");
+  const std::string before = test::read_text(dir / "out.glb");
   Mesh bad = m;
   bad.base_color_image = as_vector("GIF89a");
   EXPECT_THROW(write_gltf(bad, dir / "out.glb"), InputError);
-  EXPECT_EQ(read_bytes(dir / "out.glb"), before);
+  EXPECT_EQ(test::read_text(dir / "out.glb"), before);
   fs::remove_all(dir);
 }
 
