@@ -170,7 +170,6 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
   const std::size_t nframes = std::size_t(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
   std::vector<Vec3f> targets(rep.markers);
   std::vector<Vec3d> truth_welded(rep.welded_vertices);
-  std::vector<std::uint8_t> all_fixed(rep.markers, 1);
   double ms_boneless = 0, ms_laplacian = 0;
   rep.have_laplacian = opt.laplacian;
   BaselineSolve extra;
@@ -208,10 +207,10 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
     fa.fell_back = fr.fell_back;
     rep.frames_fell_back += fr.fell_back ? 1 : 0;
     fa.boneless = compare(decoder.welded_positions(), truth, rig->welded_to_file, rep.height);
-    fa.boneless.energy = fr.energy >= 0 ? fr.energy : decoder.full_energy(decoder.welded_positions(), valid);
+    fa.boneless.energy = fr.energy >= 0 ? fr.energy : decoder.full_energy(decoder.welded_positions());
 
     for (std::size_t w = 0; w < truth_welded.size(); ++w) truth_welded[w] = truth[rig->welded_to_file[w]].cast<double>();
-    fa.truth_energy = decoder.full_energy(truth_welded, all_fixed);
+    fa.truth_energy = decoder.full_energy(truth_welded);
     std::vector<Vec3f> truth_now(rep.welded_vertices);
     for (std::size_t w = 0; w < truth_now.size(); ++w) truth_now[w] = truth_welded[w].cast<float>();
     const std::vector<std::uint32_t> truth_folds = folds.inverted(truth_now);
@@ -222,7 +221,7 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
       const std::vector<Vec3d> lap = solver::laplacian_deform(*rig, targets, valid);
       ms_laplacian += ms_since(t);
       fa.laplacian = compare(lap, truth, rig->welded_to_file, rep.height);
-      fa.laplacian.energy = decoder.full_energy(lap, valid);
+      fa.laplacian.energy = decoder.full_energy(lap);
       fa.laplacian.folds = count_folds(lap, truth_folds);
       if (fa.boneless.mean_pct < fa.laplacian.mean_pct) ++rep.frames_boneless_better;
       if (opt.worst)
@@ -242,7 +241,7 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
       ms_extra += ms_since(t);
       BONELESS_ASSERT(x.size() == rep.welded_vertices, "extra baseline must return welded positions");
       fa.extra = compare(x, truth, rig->welded_to_file, rep.height);
-      fa.extra.energy = decoder.full_energy(x, valid);
+      fa.extra.energy = decoder.full_energy(x);
       fa.extra.folds = count_folds(x, truth_folds);
       if (fa.boneless.mean_pct < fa.extra.mean_pct) ++rep.frames_boneless_better_than_extra;
     }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -189,6 +190,7 @@ const EncodedSet& Decoder::full_encoding() {
       }
       relax_sets_.push_back(std::move(rs));
     }
+    build_marker_neighbourhoods();
   }
   return *full_;
 }
@@ -214,15 +216,89 @@ void Decoder::relax(int sweeps) {
       };
       run_split(set.size(), body);
     }
+    attach_marker_neighbourhoods();
   }
 }
 
-double Decoder::full_energy(std::span<const Vec3d> welded, std::span<const std::uint8_t> marker_fixed) {
+void Decoder::build_marker_neighbourhoods() {
+  // For each marker, the vertices closer to it (at rest) than the nearest other marker, reached
+  // through the mesh, weighted 1 - d / (that distance): the correction fades out where another
+  // marker pins its own neighbourhood, so it scales with the marker density (a 290-vertex fox
+  // and a 100K scan alike). Stored by vertex, so a sweep's update runs in parallel.
+  const EncodedSet& f = *full_;
+  const Hierarchy& h = rig_->hierarchy;
+  const std::vector<Vec3d>& rest = rig_->welded_positions;
+  std::vector<std::vector<std::pair<std::uint32_t, float>>> by_vertex(f.size());
+  std::vector<std::uint8_t> seen(f.size(), 0);
+  for (std::uint32_t k = 0; k < h.markers.size(); ++k) {
+    const std::uint32_t m = h.markers[k];
+    double reach = std::numeric_limits<double>::max();
+    for (const std::uint32_t o : h.markers)
+      if (o != m) reach = std::min(reach, (rest[o] - rest[m]).norm());
+    if (reach == std::numeric_limits<double>::max()) continue;  // a single marker
+    std::vector<std::uint32_t> front{m}, visited{m};
+    seen[m] = 1;
+    while (!front.empty()) {
+      std::vector<std::uint32_t> next;
+      for (const std::uint32_t v : front)
+        for (std::uint32_t o = f.offsets[v]; o < f.offsets[v + 1]; ++o) {
+          const std::uint32_t u = f.ring[o];
+          if (seen[u]) continue;
+          seen[u] = 1;
+          visited.push_back(u);
+          const double d = (rest[u] - rest[m]).norm();
+          if (d >= reach) continue;
+          by_vertex[u].push_back({k, float(1.0 - d / reach)});
+          next.push_back(u);
+        }
+      front.swap(next);
+    }
+    for (const std::uint32_t v : visited) seen[v] = 0;
+  }
+  attach_vertices_.clear();
+  attach_offsets_.assign(1, 0);
+  attach_.clear();
+  for (std::uint32_t v = 0; v < by_vertex.size(); ++v) {
+    if (by_vertex[v].empty()) continue;
+    attach_vertices_.push_back(v);
+    attach_.insert(attach_.end(), by_vertex[v].begin(), by_vertex[v].end());
+    attach_offsets_.push_back(std::uint32_t(attach_.size()));
+  }
+  marker_residual_.assign(h.markers.size(), Vec3d::Zero());
+}
+
+void Decoder::attach_marker_neighbourhoods() {
+  // A sweep zeroes each free vertex's own residual but never sees a held marker's, so the
+  // marker's ring drifts off it (a spike or fin at the marker; G then sits mostly in the
+  // markers' own terms). Each held marker's residual e = v_m - F_m is moved onto its
+  // neighbourhood: its ring moves by nearly e (F_m follows a translation of the ring, so e
+  // nearly vanishes) and farther vertices by less. All residuals are taken before any vertex
+  // moves, so the update is parallel and deterministic.
+  const EncodedSet& f = *full_;
+  const Hierarchy& h = rig_->hierarchy;
+  for (std::size_t k = 0; k < h.markers.size(); ++k) {
+    const std::uint32_t m = h.markers[k];
+    marker_residual_[k].setZero();
+    if (!fixed_[k] || f.kinds[m] == EncodingKind::kNone) continue;
+    const std::uint32_t o = f.offsets[m];
+    marker_residual_[k] = x_[m] - decode_vertex_indexed(f.kinds[m], f.weights.data() + o, f.coef[m],
+                                                        f.ring.data() + o, f.valence(m), x_.data());
+  }
+  run_split(attach_vertices_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const std::uint32_t v = attach_vertices_[i];
+      if (vertex_fixed_[v]) continue;
+      Vec3d d = Vec3d::Zero();
+      for (std::uint32_t j = attach_offsets_[i]; j < attach_offsets_[i + 1]; ++j)
+        d += double(attach_[j].second) * marker_residual_[attach_[j].first];
+      x_[v] += d;
+    }
+  });
+}
+
+double Decoder::full_energy(std::span<const Vec3d> welded) {
   full_encoding();
-  std::vector<std::uint8_t> fixed(rig_->hierarchy.vertex_count, 0);
-  for (std::size_t k = 0; k < rig_->marker_count(); ++k)
-    if (k < marker_fixed.size() && marker_fixed[k]) fixed[rig_->hierarchy.markers[k]] = 1;
-  return energy(*full_, welded, fixed, pool_.get()) / (rig_->diagonal * rig_->diagonal);
+  return energy(*full_, welded, pool_.get()) / (rig_->diagonal * rig_->diagonal);
 }
 
 const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<const std::uint8_t> valid) {
@@ -288,7 +364,7 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
 
     t_stage = Clock::now();
     const double norm = 1.0 / (rig.diagonal * rig.diagonal);
-    double g_start = gn_->energy(x_, fixed_, pool_.get());
+    double g_start = gn_->energy(x_, pool_.get());
     if (settings_.warm_start && have_previous_) {
       trial_ = x_;
       // The previous pose, moved by the change of the markers' rigid fit since then.
@@ -297,7 +373,7 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
       for (std::uint32_t v : h.opt.vertices) trial_[v] = dr * last_good_[v] + dt;
       for (std::size_t k = 0, j = 0; k < nm; ++k)
         if (fixed_[k]) trial_[h.markers[k]] = goal[j++];
-      const double g_warm = gn_->energy(trial_, fixed_, pool_.get());
+      const double g_warm = gn_->energy(trial_, pool_.get());
       if (std::isfinite(g_warm) && g_warm < g_start) {
         for (std::uint32_t v : h.opt.vertices) x_[v] = trial_[v];
         g_start = g_warm;
@@ -337,7 +413,7 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     }
     if (settings_.full_energy) {
       t_stage = Clock::now();
-      report_.energy = full_energy(x_, fixed_);
+      report_.energy = full_energy(x_);
       report_.ms_energy = ms_since(t_stage);
     }
     const auto& map = rig.file_to_welded;

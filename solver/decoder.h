@@ -36,6 +36,8 @@ struct DecoderSettings {
   // budget of kRelaxBudget vertex updates per frame, at least 2 and at most 8 sweeps: 2 from
   // 60K vertices up (real time at 100K), 8 below 15K. Not more: on CesiumMan the converged
   // energy's own error peaks above the sweeps' (max error 4.55 % with 8 sweeps, 4.76 % with 16).
+  // After each sweep every held marker's own residual is moved onto its neighbourhood (see
+  // attach_marker_neighbourhoods), which the sweep itself cannot see.
   int relax_sweeps = -1;
   double relax_damping = 1.0;  // 1 = plain Gauss-Seidel
 };
@@ -83,8 +85,8 @@ class Decoder {
   // Forgets the previous frame (warm start) and returns to the rest pose.
   void reset();
 
-  // Normalised full-resolution G of welded positions, markers with fixed[k] != 0 excluded.
-  double full_energy(std::span<const Vec3d> welded, std::span<const std::uint8_t> marker_fixed);
+  // Normalised full-resolution G of welded positions (every vertex's term, markers' included).
+  double full_energy(std::span<const Vec3d> welded);
 
  private:
   void replay(const EncodedSet& level);
@@ -92,6 +94,8 @@ class Decoder {
   int gauss_newton_steps() const;   // the most Gauss-Newton steps per frame (settings or the budget)
   void run_split(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
   void relax(int sweeps);
+  void build_marker_neighbourhoods();
+  void attach_marker_neighbourhoods();  // after each sweep
   const EncodedSet& full_encoding();
   void fall_back(const std::string& reason);
 
@@ -106,6 +110,11 @@ class Decoder {
     std::vector<float> weight;  // relax weight per entry
   };
   std::vector<RelaxSet> relax_sets_;  // Gauss-Seidel colours (see full_encoding)
+  // The vertices a held marker's residual is moved onto: per vertex (CSR over attach_vertices_),
+  // (marker index, weight) pairs; and this sweep's residual per marker.
+  std::vector<std::uint32_t> attach_vertices_, attach_offsets_;
+  std::vector<std::pair<std::uint32_t, float>> attach_;
+  std::vector<Vec3d> marker_residual_;
   std::vector<Vec3d> x_, last_good_, trial_;
   std::vector<std::uint8_t> vertex_fixed_;  // per welded vertex, this frame
   std::vector<std::vector<std::uint32_t>> base_nearest_;  // per base vertex: markers by rest distance

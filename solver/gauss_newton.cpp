@@ -81,11 +81,11 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   std::vector<std::uint32_t> fill(tr_offsets_.begin(), tr_offsets_.end() - 1);
   for (std::uint32_t s = 0; s < ring_local_.size(); ++s) tr_slots_[fill[ring_local_[s]]++] = s;
 
-  // K = A^T A + eps I with rows for the non-marker terms.
+  // K = A^T A + eps I with a row for every term, markers' included (see gauss_newton.h).
   std::vector<Eigen::Triplet<double>> trip;
   std::size_t rows = 0;
   for (std::uint32_t t = 0; t < n_; ++t) {
-    if (terms.kinds[t] == EncodingKind::kNone || is_marker_[t]) continue;
+    if (terms.kinds[t] == EncodingKind::kNone) continue;
     trip.emplace_back(rows, t, 1.0);
     const std::uint32_t o = terms.offsets[t], m = terms.valence(t);
     for (std::uint32_t s = 0; s < m; ++s) {
@@ -100,15 +100,13 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
   double trace = 0.0;
   for (std::uint32_t i = 0; i < n_; ++i) trace += k.coeff(i, i);
   const double eps = 1e-8 * (n_ > 0 && trace > 0.0 ? trace / double(n_) : 1.0);
-  // A freed marker's own residual row is not in K (its ring coupling would bias the all-fixed
-  // case); its self-curvature (1 on the diagonal) is, so a freed marker's step is well scaled.
-  // (Diagonal entries of fixed markers are eliminated by the Schur complement.)
+  // (Rows and columns of held markers are eliminated by the Schur complement.)
   std::vector<Eigen::Triplet<double>> diag;
   for (std::uint32_t i = 0; i < n_; ++i)
     // A vertex without its own residual (ill-conditioned or non-manifold ring) is only seen
     // through its neighbours' weights, which understate its curvature: give it unit self-
     // curvature too, or its steps can be orders of magnitude too long.
-    diag.emplace_back(i, i, eps + (is_marker_[i] || terms.kinds[i] == EncodingKind::kNone ? 1.0 : 0.0));
+    diag.emplace_back(i, i, eps + (terms.kinds[i] == EncodingKind::kNone ? 1.0 : 0.0));
   Eigen::SparseMatrix<double> id(n_, n_);
   id.setFromTriplets(diag.begin(), diag.end());
   k += id;
@@ -169,7 +167,7 @@ double GaussNewtonSolver::energy_local(const std::vector<Vec3d>& x, ThreadPool* 
   run_chunks(pool, n_, [&](std::size_t b, std::size_t e) {
     double sum = 0.0;
     for (std::size_t t = b; t < e; ++t) {
-      if (!free_[t] || terms_.kinds[t] == EncodingKind::kNone) continue;
+      if (terms_.kinds[t] == EncodingKind::kNone) continue;
       const std::uint32_t o = terms_.offsets[t];
       const Vec3d f = decode_vertex_indexed(terms_.kinds[t], terms_.weights.data() + o, terms_.coef[t],
                                             ring_local_.data() + o, terms_.valence(t), x.data());
@@ -180,9 +178,7 @@ double GaussNewtonSolver::energy_local(const std::vector<Vec3d>& x, ThreadPool* 
   return std::accumulate(partial.begin(), partial.end(), 0.0);
 }
 
-double GaussNewtonSolver::energy(std::span<const Vec3d> positions, std::span<const std::uint8_t> marker_fixed,
-                                 ThreadPool* pool) {
-  set_fixed(marker_fixed);
+double GaussNewtonSolver::energy(std::span<const Vec3d> positions, ThreadPool* pool) {
   for (std::size_t t = 0; t < n_; ++t) x_[t] = positions[terms_.vertices[t]];
   return energy_local(x_, pool);
 }
@@ -197,7 +193,7 @@ double GaussNewtonSolver::residuals_and_gradient(ThreadPool* pool) {
     double sum = 0.0;
     for (std::size_t t = b; t < e; ++t) {
       const std::uint32_t o = terms_.offsets[t], m = terms_.valence(t);
-      if (!free_[t] || terms_.kinds[t] == EncodingKind::kNone) {
+      if (terms_.kinds[t] == EncodingKind::kNone) {
         residual_[t].setZero();
         for (std::uint32_t s = 0; s < m; ++s) slot_grad_[o + s].setZero();
         if (exact)
@@ -407,8 +403,9 @@ bool GaussNewtonSolver::exact_step() {
   // J = I - dF/dV restricted to free rows and columns; H = J^T J (+ identity on fixed vertices).
   std::vector<Eigen::Triplet<double>> trip;
   for (std::uint32_t t = 0; t < n_; ++t) {
-    if (!free_[t] || terms_.kinds[t] == EncodingKind::kNone) continue;
-    for (int a = 0; a < 3; ++a) trip.emplace_back(3 * t + a, 3 * t + a, 1.0);
+    if (terms_.kinds[t] == EncodingKind::kNone) continue;
+    if (free_[t])  // a held vertex's column is not an unknown; its row still is a term
+      for (int a = 0; a < 3; ++a) trip.emplace_back(3 * t + a, 3 * t + a, 1.0);
     const std::uint32_t o = terms_.offsets[t];
     for (std::uint32_t s = 0; s < terms_.valence(t); ++s) {
       const std::uint32_t k = ring_local_[o + s];

@@ -1,6 +1,9 @@
-// Gauss-Newton with line search on G(V) = 1/2 sum_free ||v_i - F_i(V)||^2 (dissertation
-// chapter 6, eq. 6.3), over the vertices of one EncodedSet (the optimisation level, or the
-// whole mesh for the reference solve).
+// Gauss-Newton with line search on G(V) = 1/2 sum_i ||v_i - F_i(V)||^2 (dissertation chapter 6,
+// eq. 6.3), over the vertices of one EncodedSet (the optimisation level, or the whole mesh for
+// the reference solve). The sum runs over every vertex, held markers included, as eq. 6.3 has
+// it: a held marker's own residual is what keeps its ring around it. Without that term (our
+// sessions 1-3) the ring may leave the marker behind at no cost, and the minimum grows a spike
+// or a fin at the marker (the camel's limb edit: 10 folded triangles, 5 with the term).
 //
 // Two step rules:
 // - kFixed (the per-frame path): a fixed approximate Hessian K = A^T A + eps I, A = I - W with W
@@ -64,9 +67,8 @@ class GaussNewtonSolver {
   GaussNewtonStats solve(std::span<Vec3d> positions, std::span<const std::uint8_t> marker_fixed,
                          const GaussNewtonOptions& options, ThreadPool* pool = nullptr);
 
-  // G at `positions` with the given markers fixed (same convention as solve).
-  double energy(std::span<const Vec3d> positions, std::span<const std::uint8_t> marker_fixed,
-                ThreadPool* pool = nullptr);
+  // G at `positions` (every term; which markers are held does not change it).
+  double energy(std::span<const Vec3d> positions, ThreadPool* pool = nullptr);
 
   std::size_t unknowns() const { return n_; }
 

@@ -239,8 +239,7 @@ EncodedSet encode_mesh(std::span<const Vec3d> positions, std::span<const Tri> tr
   return set;
 }
 
-double energy(const EncodedSet& set, std::span<const Vec3d> positions, std::span<const std::uint8_t> fixed,
-              ThreadPool* pool) {
+double energy(const EncodedSet& set, std::span<const Vec3d> positions, ThreadPool* pool) {
   constexpr std::size_t kChunk = 2048;
   const std::size_t chunks = (set.size() + kChunk - 1) / kChunk;
   std::vector<double> partial(chunks, 0.0);
@@ -248,7 +247,7 @@ double energy(const EncodedSet& set, std::span<const Vec3d> positions, std::span
     double sum = 0.0;
     for (std::size_t k = b; k < e; ++k) {
       const std::uint32_t v = set.vertices[k];
-      if (set.kinds[k] == EncodingKind::kNone || (!fixed.empty() && fixed[v])) continue;
+      if (set.kinds[k] == EncodingKind::kNone) continue;
       const std::uint32_t o = set.offsets[k];
       const Vec3d f = decode_vertex_indexed(set.kinds[k], set.weights.data() + o, set.coef[k], set.ring.data() + o,
                                             set.valence(k), positions.data());

@@ -64,9 +64,8 @@ Hierarchy build_hierarchy(std::span<const Vec3d> positions, std::span<const Tri>
 // entry k encodes vertex k.
 EncodedSet encode_mesh(std::span<const Vec3d> positions, std::span<const Tri> triangles);
 
-// G(V) = 1/2 sum ||v_i - F_i(V)||^2 over the entries whose vertex is not fixed (fixed[v] != 0)
-// and whose encoding is not kNone. `fixed` may be empty (nothing fixed). Deterministic sum.
-double energy(const EncodedSet& set, std::span<const Vec3d> positions, std::span<const std::uint8_t> fixed,
-              ThreadPool* pool = nullptr);
+// G(V) = 1/2 sum ||v_i - F_i(V)||^2 over every entry whose encoding is not kNone, markers
+// included (eq. 6.3 sums over all of V; see gauss_newton.h). Deterministic sum.
+double energy(const EncodedSet& set, std::span<const Vec3d> positions, ThreadPool* pool = nullptr);
 
 }  // namespace boneless::solver

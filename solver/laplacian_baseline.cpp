@@ -26,17 +26,20 @@ std::vector<Vec3d> laplacian_deform(const Rig& rig, std::span<const Vec3f> targe
   std::uint32_t nu = 0;
   for (std::uint32_t v = 0; v < n; ++v)
     if (!fixed[v]) unknown[v] = nu++;
-  // Rows: one per free encoded vertex. A x = delta - A_fixed x_fixed.
+  // Rows: one per encoded vertex, held markers' included (the same terms as G). A x = delta - A_fixed x_fixed.
   std::vector<Eigen::Triplet<double>> trip;
   std::vector<Eigen::Vector3d> rhs;
   for (std::uint32_t k = 0; k < full.size(); ++k) {
     const std::uint32_t v = full.vertices[k];
-    if (fixed[v] || full.kinds[k] == EncodingKind::kNone) continue;
+    if (full.kinds[k] == EncodingKind::kNone) continue;
     const std::uint32_t row = static_cast<std::uint32_t>(rhs.size());
     const std::uint32_t o = full.offsets[k], m = full.valence(k);
     Eigen::Vector3d delta = rig.welded_positions[v];
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    trip.emplace_back(row, unknown[v], 1.0);
+    if (fixed[v])
+      b -= x[v];
+    else
+      trip.emplace_back(row, unknown[v], 1.0);
     for (std::uint32_t s = 0; s < m; ++s) {
       const std::uint32_t j = full.ring[o + s];
       const double w = full.kinds[k] == EncodingKind::kInterior ? double(full.weights[o + s]) : 1.0 / double(m);

@@ -9,9 +9,9 @@
 
 namespace boneless::solver {
 
-// Minimises sum_free ||(I - W) V - delta||^2 with delta = (I - W) V_rest and W the full-resolution
-// mean-value weights (1/m for boundary vertices), markers with valid[k] != 0 (empty: all) held at
-// targets[k]. Returns welded positions. One sparse factorisation; for tests and benchmarks.
+// Minimises sum_i ||(I - W) V - delta||^2 over every row, held markers' included (the terms of
+// G), with delta = (I - W) V_rest and W the full-resolution mean-value weights (1/m for boundary
+// vertices), markers with valid[k] != 0 (empty: all) held at targets[k]. Returns welded positions. One sparse factorisation; for tests and benchmarks.
 // Throws InputError when no marker is usable (the system would be singular).
 std::vector<Vec3d> laplacian_deform(const Rig& rig, std::span<const Vec3f> targets,
                                     std::span<const std::uint8_t> valid = {});

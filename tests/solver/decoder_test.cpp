@@ -158,11 +158,39 @@ TEST(Decoder, BeatsTheLaplacianBaselineOnALargeRotation) {
   Decoder dec(rig, s);
   const FrameReport& r = dec.decode(targets);
   ASSERT_FALSE(r.fell_back);
-  const std::vector<std::uint8_t> fixed(ids.size(), 1);
-  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets), fixed);
+  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets));
   std::cout << "[ humanoid 5K limb 90 deg ] mean-value G = " << r.energy << ", Laplacian G = " << g_lap << "\n";
   EXPECT_LE(r.energy, 1e-3);
   EXPECT_LT(r.energy, g_lap);
+}
+
+
+// Eq. 6.3 sums over every vertex, held markers included, and the fine sweeps cannot see a held
+// marker's own term: without moving it onto the marker's neighbourhood, the neighbourhood drifts
+// off the marker: on this walk frame the markers' own terms then hold 40 % of G (3.4e-5 of
+// 8.5e-5; two thirds on the camel's limb edit).
+TEST(Decoder, HeldMarkersStayInsideTheirRings) {
+  const auto scene = test::make_humanoid_scene(5000);
+  const auto rig = bake(scene.mesh, scene.markers);
+  DecoderSettings s;
+  s.full_energy = true;
+  Decoder dec(rig, s);
+  const FrameReport& r = dec.decode(scene.targets(0.7));
+  ASSERT_FALSE(r.fell_back);
+  const EncodedSet full = encode_mesh(rig->welded_positions, rig->welded_triangles);
+  const auto x = dec.welded_positions();
+  double markers_g = 0.0;
+  for (std::uint32_t m : rig->hierarchy.markers) {
+    ASSERT_NE(full.kinds[m], EncodingKind::kNone);
+    const std::uint32_t o = full.offsets[m];
+    const Vec3d f = decode_vertex_indexed(full.kinds[m], full.weights.data() + o, full.coef[m], full.ring.data() + o,
+                                          full.valence(m), x.data());
+    markers_g += 0.5 * (x[m] - f).squaredNorm();
+  }
+  markers_g /= rig->diagonal * rig->diagonal;
+  std::cout << "[ humanoid 5K walk t=0.7 ] G = " << r.energy << ", of which markers' own terms " << markers_g << "\n";
+  EXPECT_GT(r.energy, 0.0);
+  EXPECT_LT(markers_g, 0.01 * r.energy);
 }
 
 }  // namespace

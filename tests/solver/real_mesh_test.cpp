@@ -47,8 +47,7 @@ void check_large_edit(const std::string& rel, double pivot) {
   Decoder dec(rig, s);
   const FrameReport& r = dec.decode(targets);
   ASSERT_FALSE(r.fell_back) << r.reason;
-  const std::vector<std::uint8_t> fixed(targets.size(), 1);
-  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets), fixed);
+  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets));
   const std::size_t folds = test::count_folds(mesh.positions, dec.positions(), mesh.triangles);
   std::cout << "[ " << rel << " " << mesh.vertex_count() << " V, 16 markers, limb 90 deg ] mean-value G = " << r.energy
             << " (" << r.ms_total << " ms, " << r.iterations << " GN steps), Laplacian G = " << g_lap
