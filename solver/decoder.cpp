@@ -71,7 +71,7 @@ Decoder::~Decoder() = default;
 int Decoder::relax_sweeps() const {
   if (settings_.relax_sweeps >= 0) return settings_.relax_sweeps;
   const double n = std::max(1.0, double(rig_->hierarchy.vertex_count));
-  return std::clamp(int(kRelaxBudget / n), 2, 8);
+  return std::clamp(int(kRelaxBudget / n), 2, kMaxRelaxSweeps);
 }
 
 int Decoder::gauss_newton_steps() const {
@@ -248,6 +248,8 @@ void Decoder::build_marker_neighbourhoods() {
           visited.push_back(u);
           const double d = (rest[u] - rest[m]).norm();
           if (d >= reach) continue;
+          // Linear in the distance: smoothstep, (1-t)^2 and 1-t^2 measured no better on
+          // CesiumMan, Fox and the camel.
           by_vertex[u].push_back({k, float(1.0 - d / reach)});
           next.push_back(u);
         }

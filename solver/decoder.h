@@ -32,17 +32,19 @@ struct DecoderSettings {
   bool full_energy = false;  // compute the full-resolution G for the report (costs about one level pass)
   // Gauss-Seidel sweeps v_i <- F_i(V) with the full-resolution encoding after the last level,
   // over a greedy colouring of the mesh (so parallel and deterministic): they damp the error that
-  // vertex splits leave (about one level pass each; each sweep roughly halves G). < 0: a fixed
-  // budget of kRelaxBudget vertex updates per frame, at least 2 and at most 8 sweeps: 2 from
-  // 60K vertices up (real time at 100K), 8 below 15K. Not more: on CesiumMan the converged
-  // energy's own error peaks above the sweeps' (max error 4.55 % with 8 sweeps, 4.76 % with 16).
-  // After each sweep every held marker's own residual is moved onto its neighbourhood (see
-  // attach_marker_neighbourhoods), which the sweep itself cannot see.
+  // vertex splits leave (about one level pass each; each sweep roughly halves G). After each
+  // sweep every held marker's own residual is moved onto its neighbourhood (see
+  // attach_marker_neighbourhoods), which the sweep itself cannot see. < 0: a fixed budget of
+  // kRelaxBudget vertex updates per frame, at least 2 and at most kMaxRelaxSweeps: 2 from 60K
+  // vertices up (real time at 100K), 12 at 10K, 32 below 4K. With the markers attached, more
+  // sweeps keep helping (CesiumMan mean error 0.236 % with 8, 0.189 % with 32; the camel's limb
+  // edit 4 folded triangles with 8, 2 with 32); before, they grew spikes at the markers.
   int relax_sweeps = -1;
   double relax_damping = 1.0;  // 1 = plain Gauss-Seidel
 };
 
 inline constexpr double kRelaxBudget = 120000.0;
+inline constexpr int kMaxRelaxSweeps = 32;
 inline constexpr double kGaussNewtonBudget = 4800.0;
 
 struct FrameReport {
