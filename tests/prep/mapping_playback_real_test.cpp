@@ -6,9 +6,10 @@
 //     height (about 1 cm: capture noise) decodes with no fall-back and no inverted triangle (at
 //     1.2 % one or two triangles invert).
 //   - DISABLED_ClipPlaysWithoutFolds: the bar (the clip through the retargeter and the
-//     decoder, every 3rd frame, zero inverted triangles). It fails today: up to 171 of 26,756
-//     triangles per frame (2026-12-13), mostly around the face and neck (nearest markers LFHD,
-//     RFHD, CLAV) and the elbows. In frame 0 the rigid fit also snaps the left forearm, wrist and
+//     decoder, every 3rd frame, zero inverted triangles). It fails today: up to 126 of 26,756
+//     triangles per frame, 50 on average (2026-12-14; 171 on 2026-12-13, before held markers'
+//     own terms were in G), spread over the body: nearest markers CLAV, the forehead, elbows,
+//     wrists and forearms. In frame 0 the rigid fit also snaps the left forearm, wrist and
 //     finger markers onto the hip and thighs (the subject stands arms down, MakeHuman is in an
 //     A-pose), but a map from the best of 27 frames (`boneless map --scan 27`, every marker on its
 //     body part) still folds up to 198, so the map is not the main cause. Run it with

@@ -1,8 +1,11 @@
 // Real meshes from ../shared/data (label `real`): rigid motions reproduce the moved mesh on a
 // closed (camel) and an open (camel head) scan, and a 90-degree limb rotation decodes with
 // G <= 1e-3 and (almost) no flipped triangles, with the linear Laplacian baseline's G reported
-// beside it. Known weakness: a few triangles still flip at the bend (counts printed; bounded
-// here at 0.1 % of the triangles).
+// beside it. Known weakness: a few triangles still flip (counts printed; bounded here at 0.1 %
+// of the triangles): on the camel 3 of 19,536 (2026-12-14), slivers on the unmarked right front
+// hoof, which the coarse levels bend, and beside the moved hind hoof; the armadillo's one is a
+// spike of the scan whose rest dihedral is 122 degrees, undeformed, that this vertex-normal test
+// flags (prep/fold_count.h's local-frame test does not).
 #include <gtest/gtest.h>
 
 #include "core/mesh_io.h"
