@@ -400,7 +400,7 @@ bool GaussNewtonSolver::fixed_step(ThreadPool* pool) {
 }
 
 bool GaussNewtonSolver::exact_step() {
-  // J = I - dF/dV restricted to free rows and columns; H = J^T J (+ identity on fixed vertices).
+  // J = I - dF/dV, every term's row, free columns only; H = J^T J (+ identity on fixed vertices).
   std::vector<Eigen::Triplet<double>> trip;
   for (std::uint32_t t = 0; t < n_; ++t) {
     if (terms_.kinds[t] == EncodingKind::kNone) continue;

@@ -26,7 +26,8 @@ std::vector<Vec3d> laplacian_deform(const Rig& rig, std::span<const Vec3f> targe
   std::uint32_t nu = 0;
   for (std::uint32_t v = 0; v < n; ++v)
     if (!fixed[v]) unknown[v] = nu++;
-  // Rows: one per encoded vertex, held markers' included (the same terms as G). A x = delta - A_fixed x_fixed.
+  // Rows: one per encoded vertex, held markers' included (the same terms as G).
+  // A x = delta - A_fixed x_fixed.
   std::vector<Eigen::Triplet<double>> trip;
   std::vector<Eigen::Vector3d> rhs;
   for (std::uint32_t k = 0; k < full.size(); ++k) {

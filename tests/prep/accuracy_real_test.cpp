@@ -1,5 +1,5 @@
 // The accuracy harness on real glTF samples (label `real`): RiggedSimple runs (frame count from
-// the animation key range, height of the rest pose, no fall-backs); CesiumMan meets issue 6 bar.
+// the animation key range, height of the rest pose, no fall-backs); CesiumMan meets issue 6's bar.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,7 +24,6 @@ TEST(AccuracyReal, RiggedSimpleRuns) {
   EXPECT_GT(r.laplacian.mean_error_pct, 0.0);
   EXPECT_TRUE(std::isfinite(r.boneless.max_error_pct));
 }
-
 
 // Issue 6's bar on CesiumMan with 40 suggested markers, every animation frame at 30 fps: mean
 // vertex error under 1 % of the height, no frame's max error over 5 %, and less mean error than

@@ -164,7 +164,6 @@ TEST(Decoder, BeatsTheLaplacianBaselineOnALargeRotation) {
   EXPECT_LT(r.energy, g_lap);
 }
 
-
 // Eq. 6.3 sums over every vertex, held markers included, and the fine sweeps cannot see a held
 // marker's own term: without moving it onto the marker's neighbourhood, the neighbourhood drifts
 // off the marker: on this walk frame the markers' own terms then hold 40 % of G (3.4e-5 of
