@@ -12,8 +12,8 @@
 //     wrists and forearms. In frame 0 the rigid fit also snaps the left forearm, wrist and
 //     finger markers onto the hip and thighs (the subject stands arms down, MakeHuman is in an
 //     A-pose), but a map from the best of 27 frames (`boneless map --scan 27`, every marker on its
-//     body part) still folds up to 94 (2026-12-14; 198 before), so the map is not the main cause. Run it with
-//     --gtest_also_run_disabled_tests.
+//     body part) still folds up to 94 (2026-12-14; 198 before), so the map is not the main cause.
+//     Run it with --gtest_also_run_disabled_tests.
 #include <gtest/gtest.h>
 
 #include <cstdio>
