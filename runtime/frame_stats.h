@@ -20,6 +20,9 @@ struct FrameStats {
   double present_wait_ms = 0;  // real time: the finished frame held back until its due time
   double output_ms = 0;      // read-back + on_frame callback (render to file)
   double total_ms = 0;       // wall time since the previous frame was shown
+  // Real time: when the frame was due and when it was shown (draw returned), both after the
+  // schedule's start (the last warm-up frame, or the last seek/loop). Never shown_ms < due_ms.
+  double due_ms = 0, shown_ms = 0;
   std::size_t dropped = 0;   // clip frames skipped just before this one (real-time catch-up)
   bool late = false;         // real time: drawn after its display slot ended (the time the next
                              // frame was due), so the previous frame stayed up one period more;

@@ -281,6 +281,8 @@ PlaybackSummary Player::run() {
     }
     const auto now = Clock::now();
     st.total_ms = ms_between(last_shown, now);
+    st.due_ms = ms_between(play_start, due(frame));
+    st.shown_ms = ms_between(play_start, now);
     last_shown = now;
     if (stats_.empty()) run_start = now - std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double, std::milli>(st.total_ms));

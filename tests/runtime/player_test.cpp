@@ -180,25 +180,25 @@ TEST(Player, RealTimeDropsFramesWhenTheSourceIsSlow) {
 
 TEST(Player, RealTimeIsNeverFasterThanTheClip) {
   BONELESS_OFFSCREEN_OR_SKIP(r, 64, 48, quiet_options());
-  WavingSource source(make_icosphere(1), 12, 120.0);
+  // 30 fps, so a 64x48 frame is drawn well inside its period and would be shown early if the
+  // player did not hold it back.
+  WavingSource source(make_icosphere(1), 12, 30.0);
   r->set_mesh(source.rest().vertex_count(), source.rest().triangles, {}, {});
   PlayerOptions options;
-  options.warmup_frames = 2;  // the schedule starts after these (shader compilation)
+  options.warmup_frames = 4;  // the schedule starts after these (shader compilation)
   Player player(*r, source, options);
   player.run();
   const auto& stats = player.stats();
   ASSERT_GT(stats.size(), options.warmup_frames + 1);
-  // The schedule starts when the last warm-up frame w begins; frame k is never shown before
-  // (k - k_w) / rate after that. The stats time frames from one shown frame to the next, and w
-  // was shown once drawn, so its own drawing time (it is due at once, nothing holds it back)
-  // goes on the shown side: from w's start to the last frame is at least the clip's time.
+  // The schedule starts when the last warm-up frame w begins; frame k is due (k - k_w) / rate
+  // after that and never shown before. (Summing the frames' own durations instead, as this test
+  // once did, misses the bookkeeping between the schedule's start and w's draw: under load that
+  // failed it by a fraction of a millisecond.)
   const std::size_t w = options.warmup_frames - 1;
-  double shown_s = 0.0;
-  for (std::size_t i = w + 1; i < stats.size(); ++i) shown_s += stats[i].total_ms / 1000.0;
-  const FrameStats& sw = stats[w];
-  const double w_drawing_s = (sw.wait_ms + sw.normals_ms + sw.render_ms + sw.present_wait_ms + sw.output_ms) / 1000.0;
-  const double clip_s = double(stats.back().frame - stats[w].frame) / 120.0;
-  EXPECT_GE(shown_s + w_drawing_s, clip_s - 5e-4) << stats.size() << " frames shown";
+  for (std::size_t i = w + 1; i < stats.size(); ++i) {
+    EXPECT_NEAR(stats[i].due_ms, 1000.0 * double(stats[i].frame - stats[w].frame) / 30.0, 1e-3) << "frame " << i;
+    EXPECT_GE(stats[i].shown_ms, stats[i].due_ms) << "frame " << i << " shown early";
+  }
 }
 
 }  // namespace
