@@ -67,11 +67,9 @@ GaussNewtonSolver::GaussNewtonSolver(const EncodedSet& terms, std::span<const st
                     "ring vertex is not an unknown of the set");
     ring_local_[s] = local[terms.ring[s]];
   }
-  is_marker_.assign(n_, 0);
   for (std::uint32_t m : markers) {
     BONELESS_ASSERT(m < vertex_count && local[m] != kInvalidIndex, "marker is not a vertex of the set");
     marker_local_.push_back(local[m]);
-    is_marker_[local[m]] = 1;
   }
   // Transposed ring index for the gradient gather.
   tr_offsets_.assign(n_ + 1, 0);

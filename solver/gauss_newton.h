@@ -89,7 +89,6 @@ class GaussNewtonSolver {
   std::size_t n_ = 0;
   std::vector<std::uint32_t> ring_local_;
   std::vector<std::uint32_t> marker_local_;
-  std::vector<std::uint8_t> is_marker_;
   std::vector<std::uint32_t> tr_offsets_, tr_slots_;  // ring slots that refer to each local vertex
   // The fixed Hessian's Cholesky factor K = P^T L L^T P (L column-major, diagonal first), in
   // nested-dissection order: columns [0, split_b_) and [split_b_, split_s_) are the two

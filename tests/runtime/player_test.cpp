@@ -196,7 +196,7 @@ TEST(Player, RealTimeIsNeverFasterThanTheClip) {
   // failed it by a fraction of a millisecond.)
   const std::size_t w = options.warmup_frames - 1;
   for (std::size_t i = w + 1; i < stats.size(); ++i) {
-    EXPECT_NEAR(stats[i].due_ms, 1000.0 * double(stats[i].frame - stats[w].frame) / 30.0, 1e-3) << "frame " << i;
+    EXPECT_NEAR(stats[i].due_ms, 1000.0 * double(stats[i].frame - stats[w].frame) / source.frame_rate(), 1e-3) << "frame " << i;
     EXPECT_GE(stats[i].shown_ms, stats[i].due_ms) << "frame " << i << " shown early";
   }
 }
