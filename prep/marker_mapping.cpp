@@ -111,6 +111,13 @@ Vec3d closest_on_triangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const 
   return a + ab * v + ac * w;
 }
 
+// The points x with normal . x > offset.
+struct HalfSpace {
+  Vec3d normal;
+  double offset = 0;
+  bool contains(const Vec3d& x) const { return normal.dot(x) > offset; }
+};
+
 // Uniform grid over the target vertices for nearest-vertex queries.
 class VertexGrid {
  public:
@@ -131,8 +138,10 @@ class VertexGrid {
     for (std::size_t i = 0; i < t.vtx.size(); ++i) ids_[fill[key[i]]++] = t.vtx[i];
   }
 
-  // Nearest target vertex to p that is not taken (taken may be null); kInvalidIndex if none.
-  std::uint32_t nearest(const Vec3d& p, const std::vector<std::uint8_t>* taken = nullptr) const {
+  // Nearest target vertex to p that is not taken (taken may be null) and lies strictly inside
+  // `side` (null: anywhere); kInvalidIndex if none.
+  std::uint32_t nearest(const Vec3d& p, const std::vector<std::uint8_t>* taken = nullptr,
+                        const HalfSpace* side = nullptr) const {
     const std::array<int, 3> c = cell_of(p);
     std::uint32_t best = kInvalidIndex;
     double bd = std::numeric_limits<double>::infinity();
@@ -151,6 +160,7 @@ class VertexGrid {
             for (std::uint32_t q = start_[cell]; q < start_[cell + 1]; ++q) {
               const std::uint32_t v = ids_[q];
               if (taken && (*taken)[v]) continue;
+              if (side && !side->contains(t_.pos[v])) continue;
               const double d = (t_.pos[v] - p).squaredNorm();
               if (d < bd || (d == bd && v < best)) bd = d, best = v;
             }
@@ -439,14 +449,26 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
   res.iterations = best.iterations;
 
   // Snap, nearest first; a marker whose nearest vertex is taken gets the nearest free one.
+  // Once the heading is sided, a marker named left (right) snaps onto the mesh's left (right)
+  // half: a clip standing with its feet together, on a mesh with its legs apart, otherwise puts
+  // both legs' markers on one leg.
   res.target_triangles = tg.file_tris;
   res.markers.resize(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) res.markers[k].name = names[k];
+  std::vector<std::optional<HalfSpace>> side(used.size());
+  if (!pairs.empty() && best_sided) {
+    const double mid = mesh_c.dot(mesh_left);
+    for (std::size_t i = 0; i < used.size(); ++i) {
+      const int s = side_key(std::string(names[used[i]])).second;
+      if (s != 0) side[i] = HalfSpace{s * mesh_left, s * mid};
+    }
+  }
   std::vector<std::pair<double, std::size_t>> order;
   std::vector<std::uint32_t> nearest(used.size());
   for (std::size_t i = 0; i < used.size(); ++i) {
     const Vec3d p = best.sim.apply(x[i]);
-    nearest[i] = grid.nearest(p);
+    nearest[i] = grid.nearest(p, nullptr, side[i] ? &*side[i] : nullptr);
+    if (nearest[i] == kInvalidIndex) side[i].reset(), nearest[i] = grid.nearest(p);  // a one-sided mesh
     order.push_back({(tg.pos[nearest[i]] - p).norm(), i});
   }
   std::sort(order.begin(), order.end());
@@ -458,7 +480,8 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
     std::uint32_t v = nearest[i];
     if (taken[v]) {
       m.shared_vertex = true;
-      v = grid.nearest(p, &taken);
+      v = grid.nearest(p, &taken, side[i] ? &*side[i] : nullptr);
+      if (v == kInvalidIndex) v = grid.nearest(p, &taken);
     }
     taken[v] = 1;
     m.used = true;

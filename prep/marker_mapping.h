@@ -7,9 +7,10 @@
 //      on the triangles around its nearest vertex (not just the vertex), pairs farther than
 //      3 x the median distance are trimmed, and the similarity is re-fitted (Umeyama), scale
 //      kept within [0.8, 1.25] of the coarse scale;
-//   3. each marker snaps to the nearest vertex; two markers on one vertex: the farther one takes
-//      the nearest free vertex and is flagged; markers farther than too_far_fraction x height
-//      are flagged.
+//   3. each marker snaps to the nearest vertex (a left/right-named marker, once the heading put
+//      the left markers on the mesh's left, to the nearest on its own half of the mesh); two
+//      markers on one vertex: the farther one takes the nearest free vertex and is flagged;
+//      markers farther than too_far_fraction x height are flagged.
 // Only the mesh's largest connected part (optionally of one face group) is a target (helper
 // geometry, eyes, hair cards are not).
 // Works on plain arrays; the CLI reads the clip through mocap_io and passes one frame here.

@@ -3,9 +3,10 @@
 // frame, up axis detected). The arms differ in pose, so the fit must take its heading from the
 // left/right joint pairs: a quarter turn had put the left hand's joints on the face and the right
 // arm's on the back. Every left arm joint must land on the mesh's left, every right one on its
-// right, and the spine and head near the surface. Known weakness, not asserted: the clip stands
-// with its feet together, the mesh with them apart, and the nearest-vertex snap puts both legs'
-// joints on one leg (2026-12-13); a side-aware snap or a rest-pose fit would be needed.
+// right, and the spine and head near the surface. The same holds for the legs: the clip stands
+// with its feet together, the mesh with them apart, and a plain nearest-vertex snap put both legs'
+// joints on one leg (LeftLeg, LeftFoot and LeftToeBase on the right leg); the snap is now
+// side-aware.
 #include <gtest/gtest.h>
 
 #include "core/mesh_io.h"
@@ -40,23 +41,32 @@ TEST(BvhMappingReal, TPoseWalkMapsLeftJointsToTheLeftOfAnAPosedBody) {
   const BoundingBox box = bounding_box(body.positions);
   const float mid = box.center().x();
   const float height = box.max.y() - box.min.y();
-  std::size_t arm_joints = 0;
+  std::size_t arm_joints = 0, leg_joints = 0;
   for (const MappedMarker& m : map.markers) {
     ASSERT_TRUE(m.used) << m.name;
     const std::string& n = m.name;
     const bool arm = n.find("Arm") != std::string::npos || n.find("Hand") != std::string::npos ||
                      n.find("Finger") != std::string::npos || n.find("Thumb") != std::string::npos;
     const float x = mesh.positions[m.vertex].x() - mid;  // m.vertex is a file vertex id
-    if (arm) {
-      ++arm_joints;
-      const bool left = n.rfind("Left", 0) == 0 || n == "LThumb";
-      EXPECT_GT(left ? x : -x, 0.02f * height) << n << " landed on the wrong side (x " << x << ")";
+    const bool leg = n.find("Leg") != std::string::npos || n.find("Foot") != std::string::npos ||
+                     n.find("Toe") != std::string::npos || n.find("HipJoint") != std::string::npos;
+    const bool left = n.rfind("Left", 0) == 0 || n == "LThumb" || n == "LHipJoint";
+    if (arm || leg) {
+      arm_joints += arm;
+      leg_joints += leg;
+      // The hip joints sit on the pelvis' centre (zero offset from Hips): the right side is all
+      // that can be asked of them.
+      const float margin = n.find("HipJoint") != std::string::npos ? 0.0f : 0.02f * height;
+      EXPECT_GT(left ? x : -x, margin) << n << " landed on the wrong side (x " << x << ")";
     }
     const bool axial = n == "Hips" || n.find("Spine") != std::string::npos || n.find("Neck") != std::string::npos ||
                        n == "Head" || n == "LowerBack";
-    if (axial) EXPECT_LT(m.distance, 0.05f * height) << n;
+    if (axial) {
+      EXPECT_LT(m.distance, 0.05f * height) << n;
+    }
   }
   EXPECT_EQ(arm_joints, 12u);
+  EXPECT_EQ(leg_joints, 10u);
 }
 
 }  // namespace
