@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -368,7 +369,7 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     const double norm = 1.0 / (rig.diagonal * rig.diagonal);
     double g_start = gn_->energy(x_, pool_.get());
     if (settings_.warm_start && have_previous_) {
-      trial_ = x_;
+      trial_.resize(x_.size());  // the optimisation level's energy reads its own vertices only
       // The previous pose, moved by the change of the markers' rigid fit since then.
       const Mat3d dr = r * prev_r_.transpose();
       const Vec3d dt = t - dr * prev_t_;
@@ -405,8 +406,12 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
       for (std::size_t k = 0; k < nm; ++k) vertex_fixed_[h.markers[k]] = fixed_[k];
       relax(relax_sweeps());
     }
-    bool finite = true;
-    for (const Vec3d& p : x_) finite &= p.allFinite() && p.cwiseAbs().maxCoeff() < 1e30;
+    std::atomic<bool> finite{true};
+    run_split(x_.size(), [&](std::size_t b, std::size_t e) {
+      bool ok = true;
+      for (std::size_t v = b; v < e; ++v) ok &= x_[v].allFinite() && x_[v].cwiseAbs().maxCoeff() < 1e30;
+      if (!ok) finite = false;
+    });
     report_.ms_fine = ms_since(t_stage);
     if (!finite) {
       fall_back("decode produced a non-finite position");
@@ -420,8 +425,12 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
     }
     const auto& map = rig.file_to_welded;
     out_.resize(map.size());
-    for (std::size_t i = 0; i < map.size(); ++i) out_[i] = x_[map[i]].cast<float>();
-    last_good_ = x_;
+    run_split(map.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) out_[i] = x_[map[i]].cast<float>();
+    });
+    // Every vertex of x_ is rewritten next frame (base, then the levels), so the pose moves to
+    // last_good_ by a swap instead of a 100K-vertex copy.
+    std::swap(x_, last_good_);
     have_previous_ = true;
     prev_r_ = r;
     prev_t_ = t;

@@ -80,7 +80,7 @@ class Decoder {
   // The current pose in the file mesh's vertex order (rig mesh vertex count).
   std::span<const Vec3f> positions() const { return out_; }
   // The current pose on the welded vertices (double precision).
-  std::span<const Vec3d> welded_positions() const { return x_; }
+  std::span<const Vec3d> welded_positions() const { return last_good_; }
   const FrameReport& report() const { return report_; }
   const Rig& rig() const { return *rig_; }
 
@@ -117,6 +117,8 @@ class Decoder {
   std::vector<std::uint32_t> attach_vertices_, attach_offsets_;
   std::vector<std::pair<std::uint32_t, float>> attach_;
   std::vector<Vec3d> marker_residual_;
+  // x_: the pose being decoded; last_good_: the last good (shown) pose, kept for a fall-back and
+  // the warm start; trial_: the warm-start candidate (optimisation-level vertices only).
   std::vector<Vec3d> x_, last_good_, trial_;
   std::vector<std::uint8_t> vertex_fixed_;  // per welded vertex, this frame
   std::vector<std::vector<std::uint32_t>> base_nearest_;  // per base vertex: markers by rest distance
