@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "core/text_reader.h"
 #include "core/error.h"
 #include "core/marker_map.h"
@@ -130,7 +131,9 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       prep::MappingResult r = fit(k, frame);
                       if (o->scan > 0 && o->frame < 0) {
                         const int n = std::max(1, o->scan);
+                        ProgressBar bar("scan  ");
                         for (int i = 0; i < n; ++i) {
+                          bar.update(double(i) / n);
                           const std::int64_t f = std::int64_t((double(i) + 0.5) * double(nframes) / n);
                           mocap::MarkerFrame fr;
                           stream->read(f, fr);
@@ -140,6 +143,7 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                           prep::MappingResult cand = fit(f, fr);
                           if (cand.rms / cand.height < r.rms / r.height) r = std::move(cand), k = f;
                         }
+                        bar.done();
                       }
                       MarkerMap map;
                       for (const auto& m : r.markers)
@@ -160,6 +164,12 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                                     m.shared_vertex ? "  SHARED VERTEX (moved to the next free one)" : "");
                       }
                       std::printf("%zu markers mapped, %zu flagged -> %s\n", map.markers.size(), flagged, o->output.c_str());
+                      // A fit can only be as good as the pose match: a subject standing arms down on an
+                      // A-posed mesh puts the wrist markers on the thighs.
+                      if (flagged > 0 && o->scan <= 0 && o->frame < 0)
+                        std::printf("hint: the clip's pose in frame %lld may differ from the mesh's; --scan 27 fits 27 frames "
+                                    "and keeps the best\n",
+                                    static_cast<long long>(k));
                       if (!o->png.empty()) {
                         std::vector<prep::PreviewMarker> pm;
                         for (const auto& m : r.markers)
