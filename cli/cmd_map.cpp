@@ -95,8 +95,8 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       opt.interior_points = ext == ".bvh";  // BVH joints sit inside the body
                       opt.target_label = o->group;
                       if (opt.target_label.empty())
-                        for (const std::string& g : mesh.label_names)
-                          if (detail::to_lower(g) == "body") opt.target_label = g;
+                        if (const std::uint32_t body = find_face_label(mesh, "body"); body != kInvalidIndex)
+                          opt.target_label = mesh.label_names[body];
                       if (!opt.target_label.empty()) std::printf("mapping onto face group '%s'\n", opt.target_label.c_str());
 
                       mocap::MarkerFrame frame;

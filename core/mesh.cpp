@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/text_reader.h"
 
 namespace boneless {
 
@@ -161,6 +162,41 @@ std::vector<Vec3f> unweld_positions(const WeldMap& map, std::span<const Vec3f> w
   std::vector<Vec3f> out(map.file_to_welded.size());
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = welded[map.file_to_welded[i]];
   return out;
+}
+
+std::uint32_t find_face_label(const Mesh& mesh, const std::string& name) {
+  if (mesh.face_labels.size() != mesh.triangles.size()) return kInvalidIndex;
+  const std::string want = detail::to_lower(name);
+  for (std::uint32_t l = 0; l < mesh.label_names.size(); ++l)
+    if (detail::to_lower(mesh.label_names[l]) == want) return l;
+  return kInvalidIndex;
+}
+
+Mesh face_label_part(const Mesh& mesh, std::uint32_t label, std::vector<std::uint32_t>& part_to_file) {
+  BONELESS_ASSERT(mesh.face_labels.size() == mesh.triangles.size(), "face_label_part needs per-triangle labels");
+  std::vector<std::uint32_t> file_to_part(mesh.vertex_count(), kInvalidIndex);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    if (mesh.face_labels[f] == label)
+      for (int k = 0; k < 3; ++k) file_to_part[mesh.triangles[f][k]] = 0;
+  part_to_file.clear();
+  for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    if (file_to_part[v] != kInvalidIndex) file_to_part[v] = std::uint32_t(part_to_file.size()), part_to_file.push_back(v);
+  Mesh part;
+  part.label_names = mesh.label_names;
+  part.base_color_texture = mesh.base_color_texture;
+  part.base_color_image = mesh.base_color_image;
+  for (std::uint32_t v : part_to_file) {
+    part.positions.push_back(mesh.positions[v]);
+    if (mesh.has_normals()) part.normals.push_back(mesh.normals[v]);
+    if (mesh.has_uvs()) part.uvs.push_back(mesh.uvs[v]);
+  }
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    if (mesh.face_labels[f] != label) continue;
+    const Tri& t = mesh.triangles[f];
+    part.triangles.push_back(Tri{file_to_part[t[0]], file_to_part[t[1]], file_to_part[t[2]]});
+    part.face_labels.push_back(label);
+  }
+  return part;
 }
 
 }  // namespace boneless

@@ -79,4 +79,13 @@ WeldedMesh weld(const Mesh& mesh, float tolerance = 0.0f, std::size_t* dropped_t
 // Positions in the file's vertex order from positions on the welded vertices.
 std::vector<Vec3f> unweld_positions(const WeldMap& map, std::span<const Vec3f> welded);
 
+// Index of the face label called `name`, compared ignoring ASCII case; kInvalidIndex when the
+// mesh has none (or no per-triangle labels).
+std::uint32_t find_face_label(const Mesh& mesh, const std::string& name);
+
+// The part of `mesh` made of the triangles whose face label is `label`: the vertices they use,
+// in file order, with their normals and UVs; labels and texture kept. part_to_file receives
+// each part vertex's index in `mesh`.
+Mesh face_label_part(const Mesh& mesh, std::uint32_t label, std::vector<std::uint32_t>& part_to_file);
+
 }  // namespace boneless

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "support/run_command.h"
@@ -125,6 +127,53 @@ TEST(Cli, BakeCarriesAnExternalTextureFileIntoTheRig) {
   const std::string png = test::read_text(test::data_file("gltf/Fox_separate/Texture.png"));
   ASSERT_GT(png.size(), 1000u);
   EXPECT_NE(rig.find(png), std::string::npos);
+}
+
+// MakeHuman-style files hold helper geometry beside the body; baked with it, the helpers have no
+// marker and fly off with the nearest ones. A mesh with a 'body' group bakes that group alone.
+TEST(Cli, BakeTakesTheBodyGroupAndRemapsTheMarkers) {
+  auto dir = temp_dir();
+  {
+    std::ofstream obj(dir / "groups.obj");
+    // A helper triangle first, so the body's part ids differ from its file ids.
+    obj << "v 5 5 5\nv 6 5 5\nv 5 6 5\n"
+           "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+           "g helper\nf 1 2 3\n"
+           "g body\nf 4 6 8\nf 6 5 8\nf 5 7 8\nf 7 4 8\nf 6 4 9\nf 5 6 9\nf 7 5 9\nf 4 7 9\n";
+    std::ofstream(dir / "body.json") << R"({"markers": [{"name": "a", "vertex": 3}, {"name": "b", "vertex": 4}, {"name": "c", "vertex": 7}]})";
+    std::ofstream(dir / "helper.json") << R"({"markers": [{"name": "a", "vertex": 3}, {"name": "h", "vertex": 0}]})";
+    std::ofstream(dir / "targets.json") << R"({"targets": {"a": [1.5, 0, 0]}})";
+  }
+  const std::string obj = quote(dir / "groups.obj");
+  auto b = run_command(kExe + " bake " + obj + " --markers " + quote(dir / "body.json") + " -o " + quote(dir / "g.rig"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(b.out.find("baking face group 'body': 6 of 9 vertices"), std::string::npos) << b.out;
+  // Marker "a" is file vertex 3, the body's vertex 0: moved along +x, the output's first vertex follows.
+  auto d = run_command(kExe + " deform " + quote(dir / "g.rig") + " --targets " + quote(dir / "targets.json") + " -o " +
+                       quote(dir / "out.obj"));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const std::string out = test::read_text(dir / "out.obj");
+  std::istringstream lines(out);
+  std::string line;
+  std::vector<std::string> vertices;
+  while (std::getline(lines, line))
+    if (line.rfind("v ", 0) == 0) vertices.push_back(line);
+  ASSERT_EQ(vertices.size(), 6u);
+  EXPECT_EQ(vertices[0].rfind("v 1.5 0 0", 0), 0u) << vertices[0];
+
+  // A marker on the helper is a one-line error naming it; --all-groups bakes everything.
+  auto h = run_command(kExe + " bake " + obj + " --markers " + quote(dir / "helper.json") + " -o " + quote(dir / "h.rig"));
+  EXPECT_EQ(h.exit_code, 2);
+  EXPECT_NE(h.err.find("marker 'h': vertex 0 is not on face group 'body'"), std::string::npos) << h.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "h.rig"));
+  auto all = run_command(kExe + " bake " + obj + " --markers " + quote(dir / "helper.json") + " -o " + quote(dir / "h.rig") +
+                         " --all-groups");
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_NE(all.out.find("9 vertices"), std::string::npos) << all.out;
+  auto missing = run_command(kExe + " bake " + obj + " --markers " + quote(dir / "body.json") + " -o " + quote(dir / "x.rig") +
+                             " --group skirt");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("no face group named 'skirt'"), std::string::npos) << missing.err;
 }
 
 TEST(Cli, UnknownSubcommandOrOptionExitsTwo) {
