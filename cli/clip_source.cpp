@@ -11,6 +11,7 @@
 
 #include "core/text_reader.h"
 #include "core/error.h"
+#include "mocap_io/bvh_stream.h"
 
 namespace boneless::cli {
 
@@ -84,6 +85,13 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
     warnings_.push_back("markers not in the clip, solved as free vertices: " + list);
+  }
+  // A BVH joint sits inside the body and the skeleton's pose may differ from the mesh's (a
+  // T-pose on an A-posed mesh): align on the joints mapped closest, and let each well-mapped
+  // rig marker vertex ride on the skin beside its joint.
+  if (auto* bvh = dynamic_cast<mocap::BvhMarkerStream*>(stream_.get())) {
+    options.retarget.align_keep = 0.6;
+    bindings = mocap::bind_to_skin(*bvh, std::move(bindings), options.retarget);
   }
   retargeter_ = std::make_unique<mocap::Retargeter>(*stream_, std::move(bindings), options.retarget);
   for (const auto& w : retargeter_->warnings()) warnings_.push_back(w);

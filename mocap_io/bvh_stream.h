@@ -22,6 +22,9 @@ class BvhMarkerStream final : public MarkerStream {
   void add_skin_point(const std::string& joint, const Vec3d& offset, const std::string& label);
   // Same, with the point given in world coordinates of the rest pose (all channels 0).
   void add_skin_point_at_rest(const std::string& joint, const Vec3d& rest_position, const std::string& label);
+  // Same, with the point given in world coordinates of the pose in `frame` (0 <= frame <
+  // frame_count(); InputError from the reader otherwise).
+  void add_skin_point_at_frame(const std::string& joint, const Vec3d& position, std::int64_t frame, const std::string& label);
 
   const std::vector<std::string>& labels() const override { return labels_; }
   double rate() const override;
@@ -31,6 +34,8 @@ class BvhMarkerStream final : public MarkerStream {
   using MarkerStream::read;
 
   const BvhReader& reader() const { return reader_; }
+  // Whether a joint (not an End Site) is called `name`.
+  bool has_joint(const std::string& name) const;
 
  private:
   int joint_index(const std::string& name) const;

@@ -41,6 +41,12 @@ int BvhMarkerStream::joint_index(const std::string& name) const {
   throw InputError(reader_.name(), "", "no joint named '" + name + "' for skin point");
 }
 
+bool BvhMarkerStream::has_joint(const std::string& name) const {
+  for (const auto& j : reader_.info().joints)
+    if (!j.end_site && j.name == name) return true;
+  return false;
+}
+
 void BvhMarkerStream::add_skin_point(const std::string& joint, const Vec3d& offset, const std::string& label) {
   skin_.push_back({joint_index(joint), offset});
   labels_.push_back(label);
@@ -50,6 +56,14 @@ void BvhMarkerStream::add_skin_point_at_rest(const std::string& joint, const Vec
   const int j = joint_index(joint);
   const auto rest = rest_pose(reader_.info());
   add_skin_point(joint, rest[static_cast<std::size_t>(j)].inverse() * rest_position, label);
+}
+
+void BvhMarkerStream::add_skin_point_at_frame(const std::string& joint, const Vec3d& position, std::int64_t frame,
+                                              const std::string& label) {
+  const int j = joint_index(joint);
+  reader_.read_channels(frame, channels_);
+  forward_kinematics(reader_.info(), channels_, world_);
+  add_skin_point(joint, world_[static_cast<std::size_t>(j)].inverse() * position, label);
 }
 
 double BvhMarkerStream::rate() const {

@@ -8,10 +8,12 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "mocap_io/bvh_stream.h"
 
 namespace boneless::mocap {
 
@@ -100,6 +102,14 @@ Similarity Similarity::compose(const Similarity& o) const {
   r.scale = scale * o.scale;
   r.rotation = rotation * o.rotation;
   r.translation = scale * (rotation * o.translation) + translation;
+  return r;
+}
+
+Similarity Similarity::inverse() const {
+  Similarity r;
+  r.scale = 1.0 / scale;
+  r.rotation = rotation.transpose();
+  r.translation = -(r.rotation * translation) / scale;
   return r;
 }
 
@@ -237,10 +247,30 @@ Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerBinding> bindings
       from.push_back(pre.apply(f.positions[marker_of_[b]].cast<double>()));
       to.push_back(bindings_[b].rest.cast<double>());
     }
-  const auto s = fit_similarity(from, to, options.align_scale);
+  auto s = fit_similarity(from, to, options.align_scale);
   if (!s) {
     warnings_.push_back("bound markers of frame " + std::to_string(best) + " are collinear: no similarity alignment");
     return;
+  }
+  // Least trimmed squares: refit on the align_keep share of markers that sit closest, until that
+  // set stops changing (see RetargetOptions::align_keep).
+  const std::size_t keep =
+      std::clamp<std::size_t>(std::size_t(std::ceil(options.align_keep * double(from.size()))), 3, from.size());
+  std::vector<std::size_t> kept;
+  for (int round = 0; round < 10 && keep < from.size(); ++round) {
+    std::vector<std::pair<double, std::size_t>> r(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) r[i] = {(s->apply(from[i]) - to[i]).squaredNorm(), i};
+    std::sort(r.begin(), r.end());
+    std::vector<std::size_t> next;
+    for (std::size_t i = 0; i < keep; ++i) next.push_back(r[i].second);
+    std::sort(next.begin(), next.end());
+    if (next == kept) break;
+    std::vector<Vec3d> f2, t2;
+    for (std::size_t i : next) f2.push_back(from[i]), t2.push_back(to[i]);
+    const auto refit = fit_similarity(f2, t2, options.align_scale);
+    if (!refit) break;
+    kept = std::move(next);
+    s = refit;
   }
   transform_ = s->compose(pre);
   alignment_frame_ = best;
@@ -258,6 +288,38 @@ void Retargeter::read(std::int64_t frame, RetargetFrame& out) {
     out.valid[b] = frame_.valid[m];
     out.filled[b] = filled_[m];
   }
+}
+
+std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerBinding> bindings,
+                                        const RetargetOptions& options, double max_offset_fraction) {
+  std::vector<MarkerBinding> joints;
+  for (const MarkerBinding& b : bindings)
+    if (stream.has_joint(b.label)) joints.push_back(b);
+  if (joints.size() < 3) return bindings;
+  Similarity to_model;
+  std::int64_t frame = -1;
+  {
+    Retargeter fit(stream, joints, options);
+    frame = fit.alignment_frame();
+    to_model = fit.transform();
+  }
+  if (frame < 0) return bindings;
+  const Similarity to_file = to_model.inverse();
+  const Vec3d up = options.model_up.vector();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const MarkerBinding& b : bindings) lo = std::min(lo, b.rest.cast<double>().dot(up)), hi = std::max(hi, b.rest.cast<double>().dot(up));
+  const double max_offset = max_offset_fraction * (hi - lo);
+  const MarkerFrame f = stream.read(frame);
+  const auto& labels = stream.labels();
+  for (MarkerBinding& b : bindings) {
+    if (!stream.has_joint(b.label)) continue;
+    const auto at = std::size_t(std::find(labels.begin(), labels.end(), b.label) - labels.begin());
+    if ((to_model.apply(f.positions[at].cast<double>()) - b.rest.cast<double>()).norm() > max_offset) continue;
+    const std::string label = b.label + "@skin";
+    stream.add_skin_point_at_frame(b.label, to_file.apply(b.rest.cast<double>()), frame, label);
+    b.label = label;
+  }
+  return bindings;
 }
 
 }  // namespace boneless::mocap

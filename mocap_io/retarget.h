@@ -57,6 +57,8 @@ struct Similarity {
   Vec3d apply(const Vec3d& p) const { return scale * (rotation * p) + translation; }
   // this * other (apply other first).
   Similarity compose(const Similarity& other) const;
+  // The similarity that undoes this one (scale must not be 0).
+  Similarity inverse() const;
 };
 
 // Least-squares similarity (Umeyama 1991, via Eigen::umeyama) mapping `from` onto `to`;
@@ -95,6 +97,11 @@ struct RetargetOptions {
   SignedAxis model_up{1, 1};              // the model's up (+Y)
   bool align = true;                      // Umeyama onto the bound rest vertices
   bool align_scale = true;                // similarity (true) or rigid (false)
+  // Share of the bound markers the alignment is fitted on, the closest to their vertices (least
+  // trimmed squares); 1 fits on all. Below 1 when some markers may sit far from their vertex: a
+  // T-posed BVH arm mapped onto an A-posed mesh otherwise shrinks the whole fit (measured on
+  // walk.bvh: feet 2.6 of 16.7 units off). On 85_02's C3D map, 0.6 folded more than 1.
+  double align_keep = 1.0;
   int max_gap = 12;                       // frames filled by interpolation; 0 disables filling
 };
 
@@ -134,5 +141,21 @@ class Retargeter {
   MarkerFrame frame_;
   std::vector<std::uint8_t> filled_;
 };
+
+class BvhMarkerStream;
+
+// A BVH joint is a bone's pivot inside the body, while a rig marker is a skin vertex: bound as
+// they are, every marker vertex is pulled onto its joint's centre, a dent as deep as the limb is
+// thick. This adds to `stream`, for each binding whose label is a joint, a skin point riding
+// rigidly on that joint where the binding's rest vertex lies in the alignment frame (carried into
+// the file's space by the transform a Retargeter with `options` fits on the joints), and returns
+// the bindings with those points' labels ("<joint>@skin"). In the alignment frame the points then
+// land on the rest vertices exactly. A binding whose rest vertex lies farther from its aligned
+// joint than max_offset_fraction of the bound vertices' extent along the model's up (a map that
+// missed, e.g. a T-posed arm on an A-posed mesh) stays on the joint: the joint's rotation would
+// swing so long an offset around. Bindings that are not joints, or a clip no frame of which can
+// be aligned, stay as they are too.
+std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerBinding> bindings,
+                                        const RetargetOptions& options, double max_offset_fraction = 0.05);
 
 }  // namespace boneless::mocap

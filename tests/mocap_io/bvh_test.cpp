@@ -11,6 +11,7 @@
 #include "mocap_io/bvh_kinematics.h"
 #include "mocap_io/bvh_reader.h"
 #include "mocap_io/bvh_stream.h"
+#include "mocap_io/retarget.h"
 #include "test_util.h"
 
 namespace boneless::mocap {
@@ -184,6 +185,72 @@ TEST(BvhReader, MalformedFilesFailNamingTheLine) {
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("line 11, frame 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BvhStream, SkinPointAtAFrameRidesItsJoint) {
+  const std::string text = generated_bvh(0, 2, 12, 5);
+  test_util::TempDir dir;
+  {
+    std::ofstream(dir / "g.bvh", std::ios::binary) << text;
+  }
+  BvhMarkerStream s(dir / "g.bvh");
+  ASSERT_TRUE(s.has_joint("Neck"));
+  EXPECT_FALSE(s.has_joint("Nope"));
+  const Vec3d p(2.5, -1, 7);
+  s.add_skin_point_at_frame("Neck", p, 3, "chin");
+  EXPECT_THROW(s.add_skin_point_at_frame("Neck", p, 12, "late"), InputError);
+  const std::size_t neck = 2, chin = 4;
+  ASSERT_EQ(s.labels()[chin], "chin");
+  EXPECT_LE((s.read(3).positions[chin].cast<double>() - p).norm(), 1e-4);
+  const double reach = (p - s.read(3).positions[neck].cast<double>()).norm();
+  for (std::int64_t k = 0; k < s.frame_count(); ++k) {
+    const MarkerFrame f = s.read(k);
+    EXPECT_NEAR((f.positions[chin] - f.positions[neck]).norm(), reach, 1e-4) << "frame " << k;
+  }
+}
+
+TEST(BvhStream, BindToSkinPutsWellMappedJointsOnTheirVertices) {
+  // Three joints mapped onto vertices 0.1 units from them, one (the leg) 3 units off, as a
+  // T-posed arm mapped onto an A-posed mesh would be.
+  const std::string text = generated_bvh(0, 1, 10, 9);
+  test_util::TempDir dir;
+  {
+    std::ofstream(dir / "g.bvh", std::ios::binary) << text;
+  }
+  BvhMarkerStream s(dir / "g.bvh");
+  const MarkerFrame rest_pose = s.read(0);
+  const std::vector<std::string> joints = {"Hips", "Spine", "Neck", "Left Up Leg"};
+  std::vector<MarkerBinding> bind;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const Vec3f off = j == 3 ? Vec3f(3, 0, 0) : Vec3f(0.1f, -0.05f * float(j), 0.05f);
+    bind.push_back({joints[j], rest_pose.positions[j] + off});
+  }
+  RetargetOptions o;
+  o.up_axis = SignedAxis{1, 1};
+  o.unit_scale = 1.0;
+  o.align_keep = 0.75;
+  const std::vector<MarkerBinding> skin = bind_to_skin(s, bind, o);
+  ASSERT_EQ(skin.size(), 4u);
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(skin[j].label, joints[j] + "@skin");
+  EXPECT_EQ(skin[3].label, "Left Up Leg");  // too far: stays on the joint
+  Retargeter r(s, skin, o);
+  RetargetFrame f;
+  r.read(0, f);
+  std::vector<double> reach(3);
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LE((f.targets[j] - bind[j].rest).norm(), 1e-4) << joints[j];
+    reach[j] = (f.targets[j].cast<double>() - r.transform().apply(rest_pose.positions[j].cast<double>())).norm();
+    EXPECT_GT(reach[j], 0.01) << joints[j] << ": the target is the skin vertex, not the joint";
+  }
+  // Later frames: each skin point keeps its distance to its joint (it rides on it).
+  for (std::int64_t k = 1; k < s.frame_count(); ++k) {
+    r.read(k, f);
+    const MarkerFrame raw = s.read(k);
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double d = (f.targets[j].cast<double>() - r.transform().apply(raw.positions[j].cast<double>())).norm();
+      EXPECT_NEAR(d, reach[j], 1e-4) << joints[j] << " frame " << k;
+    }
   }
 }
 

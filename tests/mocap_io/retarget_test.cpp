@@ -52,6 +52,8 @@ TEST(Umeyama, RecoversAKnownSimilarity) {
   EXPECT_NEAR(fwd->scale, s.scale, 1e-6);
   EXPECT_LE((fwd->rotation - s.rotation).norm(), 1e-6);
   EXPECT_LE((fwd->translation - s.translation).norm(), 1e-6);
+  // inverse() undoes the similarity.
+  for (const auto& p : rest) EXPECT_LE((s.inverse().apply(s.apply(p)) - p).norm(), 1e-9);
   // Rigid fit: scale stays 1.
   const auto rigid = fit_similarity(rest, moved, false);
   ASSERT_TRUE(rigid);
@@ -186,6 +188,39 @@ TEST(Retargeter, AlignsFirstFullyValidFrameOntoRestVertices) {
   r.read(0, f);
   EXPECT_FALSE(f.valid[3]);
   EXPECT_THROW(Retargeter(cap, {{"nope", Vec3f::Zero()}}), InputError);
+}
+
+TEST(Retargeter, TrimmedAlignmentIgnoresMarkersFarFromTheirVertex) {
+  // 20 markers of one body in metres, Y up; 6 of them bound to vertices 0.3 units away (a limb
+  // the map put on another part). Fitted on all, the similarity is pulled off; fitted on the
+  // closest 60 %, the 14 good markers land on their vertices.
+  const auto rest = body_points(1);
+  std::vector<std::string> labels;
+  std::vector<MarkerBinding> bind;
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    labels.push_back("m" + std::to_string(i));
+    Vec3d off = Vec3d::Zero();
+    if (i % 3 == 1) off = Vec3d(0.3, -0.2, 0.1) * (i % 2 ? 1.0 : -1.0);
+    bind.push_back({labels.back(), (rest[i] + off).cast<float>()});
+  }
+  const Similarity s = known_similarity();
+  FunctionStream cap(labels, 3, 100, "m", [&](std::int64_t, MarkerFrame& f) {
+    for (std::size_t i = 0; i < rest.size(); ++i) f.positions[i] = s.inverse().apply(rest[i]).cast<float>();
+  });
+  auto worst_good = [&](const RetargetOptions& o) {
+    Retargeter r(cap, bind, o);
+    RetargetFrame f;
+    r.read(0, f);
+    double worst = 0;
+    for (std::size_t i = 0; i < rest.size(); ++i)
+      if (i % 3 != 1) worst = std::max(worst, (f.targets[i].cast<double>() - rest[i]).norm());
+    return worst;
+  };
+  RetargetOptions all, trimmed;
+  all.up_axis = trimmed.up_axis = SignedAxis{1, 1};
+  trimmed.align_keep = 0.6;
+  EXPECT_GT(worst_good(all), 0.02);
+  EXPECT_LT(worst_good(trimmed), 1e-4);
 }
 
 }  // namespace
