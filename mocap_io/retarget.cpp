@@ -307,7 +307,11 @@ std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<Mar
   const Similarity to_file = to_model.inverse();
   const Vec3d up = options.model_up.vector();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const MarkerBinding& b : bindings) lo = std::min(lo, b.rest.cast<double>().dot(up)), hi = std::max(hi, b.rest.cast<double>().dot(up));
+  for (const MarkerBinding& b : bindings) {
+    const double h = b.rest.cast<double>().dot(up);
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+  }
   const double max_offset = max_offset_fraction * (hi - lo);
   const MarkerFrame f = stream.read(frame);
   const auto& labels = stream.labels();
