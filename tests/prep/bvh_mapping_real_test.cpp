@@ -9,10 +9,17 @@
 // side-aware.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <memory>
+
 #include "core/mesh_io.h"
+#include "mocap_io/bvh_stream.h"
 #include "mocap_io/marker_stream.h"
 #include "mocap_io/retarget.h"
+#include "prep/fold_count.h"
 #include "prep/marker_mapping.h"
+#include "solver/decoder.h"
+#include "solver/rig.h"
 #include "support/test_data.h"
 #include "tests/prep/makehuman_body.h"
 
@@ -67,6 +74,53 @@ TEST(BvhMappingReal, TPoseWalkMapsLeftJointsToTheLeftOfAnAPosedBody) {
   }
   EXPECT_EQ(arm_joints, 12u);
   EXPECT_EQ(leg_joints, 10u);
+}
+
+// The walk played on the baked body as `boneless play` does for BVH (mocap::bind_to_skin, the
+// alignment on the closest 60 %), against joint centres as plain targets on the same rig: the
+// skin points fold fewer triangles (local-frame count, every 3rd frame). Both figures are printed;
+// neither is zero (the arms are mapped from a T-pose onto an A-pose, see above).
+TEST(BvhMappingReal, SkinPointsFoldLessThanJointCentres) {
+  BONELESS_REQUIRE_DATA("bvh/cmu-cgspeed/walk.bvh");
+  BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
+  const Mesh body = test::makehuman_body(read_mesh(test::data_file("human/makehuman_base.obj")));
+  auto mean_folds = [&](bool skin) {
+    mocap::BvhMarkerStream stream(test::data_file("bvh/cmu-cgspeed/walk.bvh"));
+    MappingOptions mo;
+    mo.interior_points = true;
+    mo.markers_up = mocap::detect_up_axis(stream).vector().cast<float>();
+    const mocap::MarkerFrame first = stream.read(0);
+    const MappingResult map = map_markers(body, stream.labels(), first.positions, first.valid, mo);
+    std::vector<solver::MarkerBinding> rig_markers;
+    std::vector<mocap::MarkerBinding> clip_markers;
+    for (const MappedMarker& m : map.markers) {
+      rig_markers.push_back({m.name, m.vertex});
+      clip_markers.push_back({m.name, body.positions[m.vertex]});
+    }
+    solver::BakeOptions bo;
+    bo.threads = 2;
+    auto rig = std::make_shared<const solver::Rig>(solver::bake_rig(body, rig_markers, bo));
+    mocap::RetargetOptions ro;
+    ro.align_keep = 0.6;
+    if (skin) clip_markers = mocap::bind_to_skin(stream, std::move(clip_markers), ro);
+    mocap::Retargeter retarget(stream, clip_markers, ro);
+    solver::DecoderSettings ds;
+    ds.threads = 2;
+    solver::Decoder decoder(rig, ds);
+    const FoldCounter folds(body.positions, body.triangles);
+    mocap::RetargetFrame frame;
+    std::size_t total = 0, frames = 0;
+    for (std::int64_t f = 0; f < retarget.frame_count(); f += 3, ++frames) {
+      retarget.read(f, frame);
+      EXPECT_FALSE(decoder.decode(frame.targets, frame.valid).fell_back) << "frame " << f;
+      total += folds.inverted(decoder.positions()).size();
+    }
+    return double(total) / double(frames);
+  };
+  const double joints = mean_folds(false), skin = mean_folds(true);
+  std::printf("walk.bvh on the MakeHuman body: inverted triangles per frame, joint centres %.1f, skin points %.1f\n",
+              joints, skin);
+  EXPECT_LT(skin, 0.85 * joints);
 }
 
 }  // namespace
