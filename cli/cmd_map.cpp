@@ -40,7 +40,8 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                     sub.add_option("-o,--output", o->output, "marker map JSON to write")->required();
                     sub.add_option("--frame", o->frame, "frame to align (default: first with every marker valid)");
                     sub.add_option("--scan", o->scan,
-                                   "try N evenly spaced frames (every marker valid) and keep the best fit (lowest RMS)");
+                                   "try N evenly spaced frames (every marker valid) and keep the best fit (lowest RMS; "
+                                   "meant for skin markers, not BVH joints)");
                     sub.add_option("--png", o->png, "preview picture (front and side, labelled markers)");
                     sub.add_option("--mesh-up", o->mesh_up, "the mesh's up axis (default +y)");
                     sub.add_option("--mesh-front", o->mesh_front,
@@ -165,8 +166,10 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       }
                       std::printf("%zu markers mapped, %zu flagged -> %s\n", map.markers.size(), flagged, o->output.c_str());
                       // A fit can only be as good as the pose match: a subject standing arms down on an
-                      // A-posed mesh puts the wrist markers on the thighs.
-                      if (flagged > 0 && o->scan <= 0 && o->frame < 0)
+                      // A-posed mesh puts the wrist markers on the thighs. Not for BVH joints: they sit
+                      // inside the body, so the surface RMS that --scan ranks frames by says little
+                      // (on walk.bvh it chose a frame that put LeftArm on the head).
+                      if (flagged > 0 && o->scan <= 0 && o->frame < 0 && !opt.interior_points)
                         std::printf("hint: the clip's pose in frame %lld may differ from the mesh's; --scan 27 fits 27 frames "
                                     "and keeps the best\n",
                                     static_cast<long long>(k));
