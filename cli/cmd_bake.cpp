@@ -67,10 +67,10 @@ Registration reg{{"bake", "bake a character's rig from a mesh and a marker map",
                     sub.add_option("--opt-level", a->opt_level,
                                    "size of the optimisation level as a fraction of the vertices (default 0.03)");
                     sub.add_option("--threads", a->threads, "bake threads (0 = all cores)");
-                    sub.add_option("--group", a->group,
-                                   "bake only this face group (default: a group named 'body' when the mesh has one); "
-                                   "the rig's vertices are then that group's, in file order");
-                    sub.add_flag("--all-groups", a->all_groups, "bake every face group, helpers included");
+                    auto* group = sub.add_option("--group", a->group,
+                                                 "bake only this face group (default: a group named 'body' when the mesh "
+                                                 "has one); the rig's vertices are then that group's, in file order");
+                    sub.add_flag("--all-groups", a->all_groups, "bake every face group, helpers included")->excludes(group);
                     return std::function<int()>([a] {
                       if (!(a->opt_level > 0.0 && a->opt_level <= 1.0))
                         throw InputError("", "--opt-level", "must be in (0, 1], got " + std::to_string(a->opt_level));
