@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/marker_map.h"
 #include "core/mesh_io.h"
+#include "mocap_io/bvh_stream.h"
 #include "mocap_io/marker_stream.h"
 #include "mocap_io/retarget.h"
 #include "prep/marker_mapping.h"
@@ -94,6 +95,8 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       opt.scale = o->icp_scale;
                       const std::string ext = detail::to_lower(std::filesystem::path(o->clip).extension().string());
                       opt.interior_points = ext == ".bvh";  // BVH joints sit inside the body
+                      if (auto* bvh = dynamic_cast<mocap::BvhMarkerStream*>(stream.get()))
+                        opt.parents = bvh->marker_parents();  // limbs posed unlike the mesh's get swung
                       opt.target_label = o->group;
                       if (opt.target_label.empty())
                         if (const std::uint32_t body = find_face_label(mesh, "body"); body != kInvalidIndex)

@@ -36,6 +36,9 @@ class BvhMarkerStream final : public MarkerStream {
   const BvhReader& reader() const { return reader_; }
   // Whether a joint (not an End Site) is called `name`.
   bool has_joint(const std::string& name) const;
+  // Per marker (labels() order): the index of the marker of its parent joint (a skin point's:
+  // its own joint's), -1 for the root.
+  std::vector<int> marker_parents() const;
 
  private:
   int joint_index(const std::string& name) const;

@@ -47,6 +47,20 @@ bool BvhMarkerStream::has_joint(const std::string& name) const {
   return false;
 }
 
+std::vector<int> BvhMarkerStream::marker_parents() const {
+  const auto& js = reader_.info().joints;
+  std::vector<int> marker_of_joint(js.size(), -1);
+  for (std::size_t m = 0; m < joints_.size(); ++m) marker_of_joint[static_cast<std::size_t>(joints_[m])] = int(m);
+  std::vector<int> out;
+  for (int j : joints_) {
+    int p = js[static_cast<std::size_t>(j)].parent;
+    while (p >= 0 && marker_of_joint[static_cast<std::size_t>(p)] < 0) p = js[static_cast<std::size_t>(p)].parent;
+    out.push_back(p < 0 ? -1 : marker_of_joint[static_cast<std::size_t>(p)]);
+  }
+  for (const Skin& s : skin_) out.push_back(marker_of_joint[static_cast<std::size_t>(s.joint)]);
+  return out;
+}
+
 void BvhMarkerStream::add_skin_point(const std::string& joint, const Vec3d& offset, const std::string& label) {
   skin_.push_back({joint_index(joint), offset});
   labels_.push_back(label);

@@ -208,6 +208,108 @@ Vec3d closest_surface_point(const Target& t, const VertexGrid& grid, const Vec3d
   return best;
 }
 
+// Step 2b (see the header): a joint inside the surface costs its depth, one outside three times
+// its distance plus 5 % of the height, so a limb left in the air is swung into the mesh's limb
+// and, of the directions that do that, the one whose joints sit nearest the surface wins (the
+// limb's own axis, not deep inside the torso).
+double inside_cost(const Target& tg, const VertexGrid& grid, const Vec3d& p, double height) {
+  Vec3d n;
+  const Vec3d q = closest_surface_point(tg, grid, p, &n);
+  const double d = (q - p).norm();
+  return !n.isZero() && (p - q).dot(n) < 0 ? d : 3.0 * d + 0.05 * height;
+}
+
+// Far enough for a T-pose onto an A-pose (about 45 degrees), not for an arm into the torso.
+constexpr double kMaxSwing = std::numbers::pi / 3.0;
+
+// Step 2b on the aligned joints p (parent: per joint, -1 for a root); swings p in place and
+// returns the swings in the order made.
+std::vector<LimbSwing> swing_limbs(const Target& tg, const VertexGrid& grid, std::vector<Vec3d>& p,
+                                   std::span<const int> parent, double height) {
+  const std::size_t n = p.size();
+  std::vector<std::vector<std::size_t>> kids(n);
+  std::vector<int> depth(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (parent[i] >= 0) kids[std::size_t(parent[i])].push_back(i);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = parent[i]; a >= 0 && depth[i] <= int(n); a = parent[std::size_t(a)]) ++depth[i];
+  auto subtree = [&](std::size_t j) {
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < out.size() + 1 && out.size() <= n; ++k)
+      for (std::size_t c : kids[k == 0 ? j : out[k - 1]]) out.push_back(c);
+    return out;
+  };
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return depth[a] < depth[b]; });
+  // Directions on the unit sphere (Fibonacci lattice).
+  std::vector<Vec3d> sphere;
+  for (int i = 0; i < 400; ++i) {
+    const double z = 1.0 - (i + 0.5) / 200.0, r = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.399963229728653 * i;
+    sphere.push_back(Vec3d(r * std::cos(phi), r * std::sin(phi), z));
+  }
+  std::vector<std::uint8_t> done(n, 0);
+  std::vector<LimbSwing> swung;
+  for (std::size_t j : order) {
+    if (parent[j] < 0 || done[j]) continue;
+    const std::vector<std::size_t> limb = subtree(j);
+    if (limb.size() < 2 || limb.size() > n / 4) continue;
+    // One swing per limb, about whichever of its joints gives the lowest cost over the whole
+    // limb: two stacked swings (clavicle, then shoulder) turned an arm into the thighs.
+    done[j] = 1;
+    for (std::size_t k : limb) done[k] = 1;
+    auto cost_of = [&](std::size_t pivot, const std::vector<std::size_t>& moving, const Mat3d& r) {
+      double c = 0;
+      for (std::size_t k : limb) {
+        const bool moves = std::find(moving.begin(), moving.end(), k) != moving.end();
+        c += inside_cost(tg, grid, moves ? Vec3d(p[pivot] + r * (p[k] - p[pivot])) : p[k], height);
+      }
+      return c;
+    };
+    const double c0 = cost_of(j, {}, Mat3d::Identity());
+    double best_cost = c0;
+    std::size_t best_pivot = j;
+    Mat3d best_r = Mat3d::Identity();
+    std::vector<std::size_t> pivots{j};
+    pivots.insert(pivots.end(), limb.begin(), limb.end());
+    for (std::size_t q : pivots) {
+      const std::vector<std::size_t> moving = subtree(q);
+      if (moving.empty()) continue;
+      Vec3d axis = Vec3d::Zero();
+      for (std::size_t k : moving) axis += p[k] - p[q];
+      if (!(axis.norm() > 1e-12 * height)) continue;
+      axis.normalize();
+      // A small swing is preferred: 1 % of the height per radian for each joint it moves.
+      const double per_radian = 0.01 * height * double(moving.size());
+      auto try_dir = [&](const Vec3d& d) {
+        const double angle = std::acos(std::clamp(d.dot(axis), -1.0, 1.0));
+        if (angle > kMaxSwing) return false;
+        const Mat3d r = Eigen::Quaterniond::FromTwoVectors(axis, d).toRotationMatrix();
+        const double c = cost_of(q, moving, r) + per_radian * angle;
+        if (!(c < best_cost)) return false;
+        best_cost = c, best_pivot = q, best_r = r;
+        return true;
+      };
+      Vec3d dir = axis;
+      for (const Vec3d& d : sphere)
+        if (try_dir(d)) dir = d;
+      if (best_pivot != q) continue;
+      for (double step : {0.1, 0.035}) {  // about 6 and 2 degrees around the best
+        const Vec3d t1 = dir.unitOrthogonal(), t2 = dir.cross(t1), centre = dir;
+        for (int a = 0; a < 8; ++a) {
+          const double th = std::numbers::pi * a / 4.0;
+          const Vec3d d = (centre + step * (std::cos(th) * t1 + std::sin(th) * t2)).normalized();
+          if (try_dir(d)) dir = d;
+        }
+      }
+    }
+    if (!(best_cost < 0.8 * c0)) continue;
+    for (std::size_t k : subtree(best_pivot)) p[k] = p[best_pivot] + best_r * (p[k] - p[best_pivot]);
+    swung.push_back({best_pivot, best_r});
+  }
+  return swung;
+}
+
 struct Similarity {
   double s = 1;
   Mat3d r = Mat3d::Identity();
@@ -463,10 +565,25 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
       if (s != 0) side[i] = HalfSpace{s * mesh_left, s * mid};
     }
   }
+  std::vector<Vec3d> placed(used.size());
+  for (std::size_t i = 0; i < used.size(); ++i) placed[i] = best.sim.apply(x[i]);
+  if (opt.interior_points && opt.parents.size() == points.size()) {
+    // The skeleton among the used markers: an unused parent hands over to its nearest used ancestor.
+    std::vector<int> used_of(points.size(), -1);
+    for (std::size_t i = 0; i < used.size(); ++i) used_of[used[i]] = int(i);
+    std::vector<int> parent(used.size(), -1);
+    for (std::size_t i = 0; i < used.size(); ++i) {
+      int a = opt.parents[used[i]];
+      for (std::size_t hops = 0; a >= 0 && std::size_t(a) < points.size() && used_of[std::size_t(a)] < 0 && hops < points.size(); ++hops)
+        a = opt.parents[std::size_t(a)];
+      parent[i] = a >= 0 && std::size_t(a) < points.size() ? used_of[std::size_t(a)] : -1;
+    }
+    for (const LimbSwing& w : swing_limbs(tg, grid, placed, parent, res.height)) res.swings.push_back({used[w.joint], w.rotation});
+  }
   std::vector<std::pair<double, std::size_t>> order;
   std::vector<std::uint32_t> nearest(used.size());
   for (std::size_t i = 0; i < used.size(); ++i) {
-    const Vec3d p = best.sim.apply(x[i]);
+    const Vec3d& p = placed[i];
     nearest[i] = grid.nearest(p, nullptr, side[i] ? &*side[i] : nullptr);
     if (nearest[i] == kInvalidIndex) side[i].reset(), nearest[i] = grid.nearest(p);  // a one-sided mesh
     order.push_back({(tg.pos[nearest[i]] - p).norm(), i});
@@ -476,7 +593,7 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
   const double too_far = opt.too_far_fraction * res.height;
   for (auto [d0, i] : order) {
     MappedMarker& m = res.markers[used[i]];
-    const Vec3d p = best.sim.apply(x[i]);
+    const Vec3d& p = placed[i];
     std::uint32_t v = nearest[i];
     if (taken[v]) {
       m.shared_vertex = true;

@@ -7,6 +7,12 @@
 //      on the triangles around its nearest vertex (not just the vertex), pairs farther than
 //      3 x the median distance are trimmed, and the similarity is re-fitted (Umeyama), scale
 //      kept within [0.8, 1.25] of the coarse scale;
+//   2b. with a skeleton (MappingOptions::parents, interior points): each limb (the topmost
+//      joint whose subtree of 2 or more joints holds at most a quarter of them, and that subtree)
+//      is swung once, about whichever of its joints does best, without twist and by at most 60
+//      degrees, to where its joints lie inside the surface and nearest to it (a joint inside
+//      costs its depth, one outside 3 x its distance + 5 % of the height, a swing 1 % of the
+//      height per radian per joint moved); kept when that cuts the limb's cost by a fifth;
 //   3. each marker snaps to the nearest vertex (a left/right-named marker, once the heading put
 //      the left markers on the mesh's left, to the nearest on its own half of the mesh); two
 //      markers on one vertex: the farther one takes the nearest free vertex and is flagged;
@@ -43,9 +49,20 @@ struct MappingOptions {
   // Markers are points inside the body (BVH joint centres) rather than on the skin: the scale
   // is not re-fitted by ICP (the surface would pull the points outwards).
   bool interior_points = false;
+  // With interior_points: each marker's parent marker (input order; -1 for a root), as a BVH
+  // skeleton gives it. Empty: no skeleton. With one, limbs posed differently from the mesh's (a
+  // T-posed clip on an A-posed mesh) are swung about their joint before the snap (step 2b below).
+  std::vector<int> parents;
   // Only triangles of this face label (OBJ group, glTF primitive name) are targets; empty: all.
   // The largest connected part of those is used.
   std::string target_label;
+};
+
+// One limb turned by step 2b: every joint below `joint` rotated by `rotation` (mesh space) about
+// that joint.
+struct LimbSwing {
+  std::size_t joint = 0;
+  Mat3d rotation = Mat3d::Identity();
 };
 
 struct MappedMarker {
@@ -69,6 +86,7 @@ struct MappingResult {
   std::size_t side_pairs = 0;            // left/right marker pairs found in the names
   std::size_t side_pairs_correct = 0;    // of those, left marker on the mesh's left
   int iterations = 0;                    // ICP iterations of the chosen candidate
+  std::vector<LimbSwing> swings;         // what step 2b turned, in order (joint: input index)
   std::vector<std::string> warnings;
   std::vector<std::uint32_t> target_triangles;  // file triangle ids of the part mapped onto
 };

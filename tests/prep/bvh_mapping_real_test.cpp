@@ -6,7 +6,8 @@
 // right, and the spine and head near the surface. The same holds for the legs: the clip stands
 // with its feet together, the mesh with them apart, and a plain nearest-vertex snap put both legs'
 // joints on one leg (LeftLeg, LeftFoot and LeftToeBase on the right leg); the snap is now
-// side-aware.
+// side-aware. With the skeleton's parents the T-posed arms are swung down onto the A-posed ones
+// before the snap, so the hands' joints land on the hands (they snapped to the forearms).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -38,8 +39,14 @@ TEST(BvhMappingReal, TPoseWalkMapsLeftJointsToTheLeftOfAnAPosedBody) {
   mo.interior_points = true;
   mo.target_label = "body";
   mo.markers_up = mocap::detect_up_axis(*stream).vector().cast<float>();
+  mo.parents = dynamic_cast<mocap::BvhMarkerStream&>(*stream).marker_parents();
   const mocap::MarkerFrame first = stream->read(0);
   const MappingResult map = map_markers(mesh, stream->labels(), first.positions, first.valid, mo);
+  // The T-posed arms are swung down onto the A-posed ones: without the skeleton the hands'
+  // joints snapped to the forearms, 28 and 31 % of the height away.
+  EXPECT_GE(map.swings.size(), 2u);
+  for (const MappedMarker& m : map.markers)
+    if (m.name == "LeftHand" || m.name == "RightHand") EXPECT_LT(m.distance, 0.06f * map.height) << m.name;
   ASSERT_EQ(map.markers.size(), 31u);
   EXPECT_GT(map.side_pairs, 10u);
   EXPECT_GT(2 * map.side_pairs_correct, map.side_pairs);  // hip joints coincide; see the header for the legs
@@ -79,7 +86,8 @@ TEST(BvhMappingReal, TPoseWalkMapsLeftJointsToTheLeftOfAnAPosedBody) {
 // The walk played on the baked body as `boneless play` does for BVH (mocap::bind_to_skin, the
 // alignment on the closest 60 %), against joint centres as plain targets on the same rig: the
 // skin points fold fewer triangles (local-frame count, every 3rd frame). Both figures are printed;
-// neither is zero (the arms are mapped from a T-pose onto an A-pose, see above).
+// neither is zero: the clip starts in a T-pose, so the A-posed body is pulled into it, and the arm
+// joints, mapped a T-pose away from their vertices, stay joint-centre targets.
 TEST(BvhMappingReal, SkinPointsFoldLessThanJointCentres) {
   BONELESS_REQUIRE_DATA("bvh/cmu-cgspeed/walk.bvh");
   BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
@@ -89,6 +97,7 @@ TEST(BvhMappingReal, SkinPointsFoldLessThanJointCentres) {
     MappingOptions mo;
     mo.interior_points = true;
     mo.markers_up = mocap::detect_up_axis(stream).vector().cast<float>();
+    mo.parents = stream.marker_parents();
     const mocap::MarkerFrame first = stream.read(0);
     const MappingResult map = map_markers(body, stream.labels(), first.positions, first.valid, mo);
     std::vector<solver::MarkerBinding> rig_markers;
