@@ -573,12 +573,14 @@ MappingResult map_markers(const Mesh& mesh, std::span<const std::string> names, 
     for (std::size_t i = 0; i < used.size(); ++i) used_of[used[i]] = int(i);
     std::vector<int> parent(used.size(), -1);
     for (std::size_t i = 0; i < used.size(); ++i) {
+      auto in_range = [&](int a) { return a >= 0 && std::size_t(a) < points.size(); };
       int a = opt.parents[used[i]];
-      for (std::size_t hops = 0; a >= 0 && std::size_t(a) < points.size() && used_of[std::size_t(a)] < 0 && hops < points.size(); ++hops)
+      for (std::size_t hops = 0; in_range(a) && used_of[std::size_t(a)] < 0 && hops < points.size(); ++hops)
         a = opt.parents[std::size_t(a)];
-      parent[i] = a >= 0 && std::size_t(a) < points.size() ? used_of[std::size_t(a)] : -1;
+      parent[i] = in_range(a) ? used_of[std::size_t(a)] : -1;
     }
-    for (const LimbSwing& w : swing_limbs(tg, grid, placed, parent, res.height)) res.swings.push_back({used[w.joint], w.rotation});
+    for (const LimbSwing& w : swing_limbs(tg, grid, placed, parent, res.height))
+      res.swings.push_back({used[w.joint], w.rotation});
   }
   std::vector<std::pair<double, std::size_t>> order;
   std::vector<std::uint32_t> nearest(used.size());
