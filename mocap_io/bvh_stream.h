@@ -41,7 +41,8 @@ class BvhMarkerStream final : public MarkerStream {
   std::vector<int> marker_parents() const;
 
  private:
-  int joint_index(const std::string& name) const;
+  int find_joint(const std::string& name) const;   // joint (not End Site) index, -1 if none
+  int joint_index(const std::string& name) const;  // same, InputError if none
 
   BvhReader reader_;
   std::vector<int> joints_;  // joint index of each joint marker

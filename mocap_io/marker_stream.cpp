@@ -34,18 +34,20 @@ BvhMarkerStream::BvhMarkerStream(BvhReader reader) : reader_(std::move(reader)) 
   for (int j : joints_) labels_.push_back(reader_.info().joints[static_cast<std::size_t>(j)].name);
 }
 
-int BvhMarkerStream::joint_index(const std::string& name) const {
+int BvhMarkerStream::find_joint(const std::string& name) const {
   const auto& js = reader_.info().joints;
   for (std::size_t j = 0; j < js.size(); ++j)
     if (!js[j].end_site && js[j].name == name) return static_cast<int>(j);
-  throw InputError(reader_.name(), "", "no joint named '" + name + "' for skin point");
+  return -1;
 }
 
-bool BvhMarkerStream::has_joint(const std::string& name) const {
-  for (const auto& j : reader_.info().joints)
-    if (!j.end_site && j.name == name) return true;
-  return false;
+int BvhMarkerStream::joint_index(const std::string& name) const {
+  const int j = find_joint(name);
+  if (j < 0) throw InputError(reader_.name(), "", "no joint named '" + name + "' for skin point");
+  return j;
 }
+
+bool BvhMarkerStream::has_joint(const std::string& name) const { return find_joint(name) >= 0; }
 
 std::vector<int> BvhMarkerStream::marker_parents() const {
   const auto& js = reader_.info().joints;
