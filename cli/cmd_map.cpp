@@ -105,6 +105,7 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
 
                       mocap::MarkerFrame frame;
                       std::int64_t k = o->frame;
+                      std::int64_t default_frame = -1;  // the frame the player aligns on by default
                       if (k >= 0) {
                         if (k >= nframes)
                           throw InputError(o->clip, "--frame", "frame " + std::to_string(k) + " past the last (" +
@@ -121,6 +122,7 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                           if (nv == frame.valid.size()) break;
                         }
                         k = best < 0 ? 0 : best;
+                        default_frame = k;
                         stream->read(k, frame);
                       }
                       std::vector<std::string> labels = stream->labels();
@@ -175,6 +177,11 @@ Registration reg{{"map", "map mocap markers onto mesh vertices automatically (al
                       if (flagged > 0 && o->scan <= 0 && o->frame < 0 && !opt.interior_points)
                         std::printf("hint: the clip's pose in frame %lld may differ from the mesh's; --scan 27 fits 27 frames "
                                     "and keeps the best\n",
+                                    static_cast<long long>(k));
+                      // The player fits its alignment on its own default frame; the markers then land
+                      // on their vertices in that frame, not in the one the map was fitted on.
+                      if (k != default_frame)
+                        std::printf("play, render and export with --align-frame %lld: the frame this map was fitted on\n",
                                     static_cast<long long>(k));
                       if (!o->png.empty()) {
                         std::vector<prep::PreviewMarker> pm;

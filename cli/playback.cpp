@@ -22,6 +22,9 @@ void add_clip_options(CLI::App& sub, PlaybackRequest& r) {
   sub.add_option("--frames", r.frames, "frames A:B of the clip (0-based, B exclusive)");
   sub.add_option("--scale", r.bvh_scale, "clip units to model units (default: from C3D POINT:UNITS; BVH 1)");
   sub.add_option("--up", r.up_axis, "the clip's up axis (x, y, z, -z, ...; default: detected)");
+  sub.add_option("--align-frame", r.align_frame,
+                 "clip frame whose markers are fitted onto their vertices (the frame `boneless map` fitted; "
+                 "default: the first frame where every marker is valid)");
   sub.add_option("--threads", r.threads, "decoder threads (default: all cores)");
 }
 
@@ -52,6 +55,7 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
     if (!axis) throw InputError("--up", "", "expected x, y, z with an optional sign, got '" + request.up_axis + "'");
     options.retarget.up_axis = *axis;
   }
+  options.retarget.align_frame = request.align_frame;
   options.output_fps = request.fps;
   options.max_output_fps = request.max_fps;
   options.upright = request.upright;

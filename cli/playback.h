@@ -29,6 +29,7 @@ struct PlaybackRequest {
   std::string stats_json;       // per-frame statistics file, or ""
   std::optional<double> bvh_scale;  // BVH units -> model units
   std::string up_axis;          // "", "y", "+z", ...
+  std::optional<std::int64_t> align_frame;  // the clip frame the retargeter aligns on (default: its own)
   unsigned threads = 0;         // decoder threads (0: all cores)
   double fps = 0;               // > 0: resample the clip to this rate
   double max_fps = 0;           // fps 0: play clips faster than this at an integer fraction of

@@ -219,11 +219,15 @@ Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerBinding> bindings
     if (options.align) warnings_.push_back("fewer than 3 bound markers: no similarity alignment");
     return;
   }
-  // First frame where every bound marker is valid; else the one with most valid (>= 3).
+  // The given frame; else the first frame where every bound marker is valid, else the one with most
+  // valid (>= 3).
   MarkerFrame f;
   std::int64_t best = -1;
   std::size_t best_count = 0;
-  for (std::int64_t k = 0; k < stream.frame_count(); ++k) {
+  if (options.align_frame && (*options.align_frame < 0 || *options.align_frame >= stream.frame_count()))
+    throw InputError("", "", "alignment frame " + std::to_string(*options.align_frame) + " is outside the clip's " +
+                                 std::to_string(stream.frame_count()) + " frames");
+  for (std::int64_t k = options.align_frame.value_or(0); k < stream.frame_count(); ++k) {
     stream.read(k, f);
     std::size_t c = 0;
     for (std::size_t m : marker_of_) c += f.valid[m] ? 1 : 0;
@@ -231,15 +235,17 @@ Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerBinding> bindings
       best_count = c;
       best = k;
     }
-    if (c == marker_of_.size()) break;
+    if (c == marker_of_.size() || options.align_frame) break;
   }
   if (best < 0 || best_count < 3) {
     warnings_.push_back("no frame with 3 valid bound markers: no similarity alignment");
     return;
   }
   if (best_count < marker_of_.size())
-    warnings_.push_back("no frame has every bound marker valid; aligned on frame " + std::to_string(best) + " (" +
-                        std::to_string(best_count) + " of " + std::to_string(marker_of_.size()) + ")");
+    warnings_.push_back((options.align_frame ? std::string("not every bound marker is valid in the alignment frame; ")
+                                             : std::string("no frame has every bound marker valid; ")) +
+                        "aligned on frame " + std::to_string(best) + " (" + std::to_string(best_count) + " of " +
+                        std::to_string(marker_of_.size()) + ")");
   stream.read(best, f);
   std::vector<Vec3d> from, to;
   for (std::size_t b = 0; b < marker_of_.size(); ++b)

@@ -102,6 +102,9 @@ struct RetargetOptions {
   // T-posed BVH arm mapped onto an A-posed mesh otherwise shrinks the whole fit (measured on
   // walk.bvh: feet 2.6 of 16.7 units off). On 85_02's C3D map, 0.6 folded more than 1.
   double align_keep = 1.0;
+  // The frame the alignment is fitted on (the frame `boneless map` fitted the map on); default:
+  // the first frame where every bound marker is valid, else the one with most valid (>= 3).
+  std::optional<std::int64_t> align_frame;
   int max_gap = 12;                       // frames filled by interpolation; 0 disables filling
 };
 

@@ -149,6 +149,35 @@ TEST(Playback, BadInputsFailCleanlyAndKeepOutput) {
   EXPECT_NE(r.err.find("bad.rig"), std::string::npos) << r.err;
   EXPECT_EQ(test::read_text(out), "old");
   EXPECT_EQ(run_command(kExe + " export " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(s.dir / "x.txt")).exit_code, 2);
+  // An alignment frame past the clip's 24 names the option and the clip, on one line.
+  auto past = run_command(kExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(out) + " --align-frame 24");
+  EXPECT_EQ(past.exit_code, 2);
+  EXPECT_NE(past.err.find("--align-frame"), std::string::npos) << past.err;
+  EXPECT_NE(past.err.find("24 frames"), std::string::npos) << past.err;
+  EXPECT_EQ(std::count(past.err.begin(), past.err.end(), '\n'), 1) << past.err;
+  EXPECT_EQ(test::read_text(out), "old");
+}
+
+// `--align-frame K` fits the retargeter's similarity on clip frame K, which maps that frame's
+// marker centroid onto the rest marker vertices' centroid: in the exported frame K the marker
+// vertices (held at their targets) are centred where they are at rest.
+TEST(Playback, AlignFrameCentresThatFramesMarkersOnTheirVertices) {
+  const Scene& s = scene();
+  auto pc2 = s.dir / "aligned.pc2";
+  auto r = run_command(kExe + " export " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(pc2) +
+                       " --threads 1 --align-frame 20");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const runtime::PointCache cache = runtime::read_pc2(pc2);
+  ASSERT_EQ(cache.frames.size(), 24u);
+  const solver::Rig rig = solver::load_rig(s.rig);
+  auto centroid_offset = [&](std::size_t frame) {
+    Vec3f d = Vec3f::Zero();
+    for (std::uint32_t v : rig.marker_file_vertices) d += cache.frames[frame][v] - s.humanoid.positions[v];
+    return (d / float(rig.marker_file_vertices.size())).norm();
+  };
+  // The walk carries the body forward about 1.2 m/s: 20 frames at 60 Hz are about 0.4 m.
+  EXPECT_LT(centroid_offset(20), 1e-4f);
+  EXPECT_GT(centroid_offset(0), 0.2f);
 }
 
 // `map` finds the marker vertices from the clip alone: a capture of the subject standing in the
@@ -168,6 +197,11 @@ TEST(Playback, MapRecoversTheLandmarksFromTheClip) {
   auto map_path = s.dir / "found.markers.json";
   auto r = run_command(kExe + " map " + quote(s.mesh) + " " + quote(clip) + " -o " + quote(map_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("--align-frame"), std::string::npos) << r.out;  // fitted on the player's default frame
+  // Fitted on another frame, `map` says how to play the clip so that frame lines up.
+  auto other = run_command(kExe + " map " + quote(s.mesh) + " " + quote(clip) + " --frame 2 -o " + quote(s.dir / "f2.json"));
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(other.out.find("--align-frame 2"), std::string::npos) << other.out;
   MarkerMap found = read_marker_map(map_path, s.humanoid.vertex_count());
   auto truth = humanoid_landmarks(s.humanoid);
   ASSERT_EQ(found.markers.size(), truth.size());

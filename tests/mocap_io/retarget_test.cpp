@@ -190,6 +190,48 @@ TEST(Retargeter, AlignsFirstFullyValidFrameOntoRestVertices) {
   EXPECT_THROW(Retargeter(cap, {{"nope", Vec3f::Zero()}}), InputError);
 }
 
+TEST(Retargeter, AlignsTheGivenFrameOntoRestVertices) {
+  // The body stands in the mesh's pose only from frame 20 on (the frame `boneless map --scan`
+  // fitted); before it, one marker is 0.3 units off. Aligned on frame 20, that frame lands on the
+  // rest vertices; aligned on the default (frame 0), it does not. A frame outside the clip is an
+  // error, and a given frame is used even when it has invalid markers.
+  const auto rest = body_points(1);
+  std::vector<std::string> labels;
+  std::vector<MarkerBinding> bind;
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    labels.push_back("m" + std::to_string(i));
+    bind.push_back({labels.back(), rest[i].cast<float>()});
+  }
+  FunctionStream cap(labels, 30, 100, "m", [&](std::int64_t k, MarkerFrame& f) {
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      const Vec3d off = (i == 2 && k < 20) ? Vec3d(0.3, 0.0, 0.0) : Vec3d::Zero();
+      f.positions[i] = (rest[i] + off).cast<float>();
+      f.valid[i] = !(i == 5 && k == 25);
+    }
+  });
+  auto worst_at_20 = [&](const RetargetOptions& o) {
+    Retargeter r(cap, bind, o);
+    RetargetFrame f;
+    r.read(20, f);
+    double worst = 0;
+    for (std::size_t i = 0; i < rest.size(); ++i) worst = std::max(worst, (f.targets[i].cast<double>() - rest[i]).norm());
+    return std::pair{worst, r.alignment_frame()};
+  };
+  RetargetOptions o;
+  o.up_axis = SignedAxis{1, 1};
+  EXPECT_EQ(worst_at_20(o).second, 0);
+  EXPECT_GT(worst_at_20(o).first, 1e-3);
+  o.align_frame = 20;
+  EXPECT_EQ(worst_at_20(o).second, 20);
+  EXPECT_LT(worst_at_20(o).first, 1e-5);
+  o.align_frame = 25;
+  EXPECT_EQ(worst_at_20(o).second, 25);
+  o.align_frame = 30;
+  EXPECT_THROW(Retargeter(cap, bind, o), InputError);
+  o.align_frame = -1;
+  EXPECT_THROW(Retargeter(cap, bind, o), InputError);
+}
+
 TEST(Retargeter, TrimmedAlignmentIgnoresMarkersFarFromTheirVertex) {
   // 20 markers of one body in metres, Y up; 6 of them bound to vertices 0.3 units away (a limb
   // the map put on another part). Fitted on all, the similarity is pulled off; fitted on the
