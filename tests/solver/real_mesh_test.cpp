@@ -5,12 +5,14 @@
 // of the triangles): on the camel 3 of 19,536 (2026-12-14), slivers on the unmarked right front
 // hoof, which the coarse levels bend, and beside the moved hind hoof; the armadillo's one is a
 // spike of the scan whose rest dihedral is 122 degrees, undeformed, that this vertex-normal test
-// flags (prep/fold_count.h's local-frame test does not).
+// flags (prep/fold_count.h's local-frame test does not). The camel's folds are G's own: see
+// LargeEditCamelFoldsNoMoreThanTheConvergedEnergy.
 #include <gtest/gtest.h>
 
 #include "core/mesh_io.h"
 #include "solver/decoder.h"
 #include "solver/laplacian_baseline.h"
+#include "solver/reference_solve.h"
 #include "solver/solver_test_util.h"
 #include "support/test_data.h"
 
@@ -75,6 +77,37 @@ TEST(RealMesh, RigidMotionOpenCamelHead) {
 TEST(RealMesh, LargeEditCamel) {
   BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
   check_large_edit("meshes/cgal/camel.off", 0.4);
+}
+
+// The flipped triangles of the camel's edit sit in a minimum of G itself, not in how the decoder
+// approaches it: full-resolution Gauss-Newton run from the decode lowers G by about 5x and still
+// flips as many or more (2026-12-16: decode 3, after 400 steps 5; after 3000 steps, G 2.6e-5, the
+// local-frame count of prep/fold_count.h goes from 8 to 12). Asserted: the decoder flips no more
+// than that minimum (+1), so a decoder change that adds folds of its own fails here.
+TEST(RealMesh, LargeEditCamelFoldsNoMoreThanTheConvergedEnergy) {
+  BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
+  Mesh mesh;
+  const auto rig = bake_file("meshes/cgal/camel.off", 16, mesh);
+  const auto targets = test::rotate_limb(mesh, rig->marker_file_vertices, 0.4);
+  DecoderSettings s;
+  s.full_energy = true;
+  s.threads = 2;
+  Decoder dec(rig, s);
+  const FrameReport& r = dec.decode(targets);
+  ASSERT_FALSE(r.fell_back) << r.reason;
+  const std::size_t decoded = test::count_folds(mesh.positions, dec.positions(), mesh.triangles);
+  const std::vector<Vec3d> start(dec.welded_positions().begin(), dec.welded_positions().end());
+  ReferenceOptions ro;
+  ro.max_iterations = 400;
+  ro.threads = 2;
+  const ReferenceResult ref = reference_solve(*rig, targets, {}, start, ro);
+  std::vector<Vec3f> converged(mesh.vertex_count());
+  for (std::size_t i = 0; i < converged.size(); ++i) converged[i] = ref.positions[rig->file_to_welded[i]].cast<float>();
+  const std::size_t minimum = test::count_folds(mesh.positions, converged, mesh.triangles);
+  std::cout << "[ camel limb 90 deg ] decode G = " << r.energy << ", folds " << decoded << "; full-resolution GN from it, "
+            << ref.stats.iterations << " steps: G = " << ref.energy << ", folds " << minimum << "\n";
+  EXPECT_LT(ref.energy, 0.5 * r.energy);
+  EXPECT_LE(decoded, minimum + 1);
 }
 
 TEST(RealMesh, LargeEditArmadillo) {
