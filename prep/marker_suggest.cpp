@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <queue>
 
@@ -192,9 +191,8 @@ std::vector<std::string> suggested_marker_names(std::size_t count) {
   const int width = std::max(2, int(std::to_string(count).size()));
   std::vector<std::string> names;
   for (std::size_t i = 0; i < count; ++i) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "M%0*zu", width, i + 1);
-    names.push_back(buf);
+    const std::string digits = std::to_string(i + 1);
+    names.push_back("M" + std::string(std::size_t(std::max(0, width - int(digits.size()))), '0') + digits);
   }
   return names;
 }

@@ -28,6 +28,6 @@ add_library(boneless::runtime ALIAS boneless_runtime)
 target_include_directories(boneless_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_runtime
   PUBLIC boneless::core
-  PRIVATE boneless_shaders Vulkan::Vulkan glfw X11::X11 X11::Xext ${BONELESS_STB_LIBRARY} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE boneless_shaders Vulkan::Vulkan glfw X11::X11 X11::Xext ${BONELESS_STB_LIBRARY} nlohmann_json::nlohmann_json Threads::Threads)
 # Vulkan structs are initialised as {sType} / {sType, pNext}: the rest is zero on purpose.
 target_compile_options(boneless_runtime PRIVATE -Wno-missing-field-initializers)
