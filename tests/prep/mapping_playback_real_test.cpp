@@ -14,6 +14,8 @@
 //     A-pose), but a map from the best of 27 frames (`boneless map --scan 27`, every marker on its
 //     body part) still folds up to 94 (2026-12-14; 198 before), so the map is not the main cause.
 //     Run it with --gtest_also_run_disabled_tests.
+//   - ClipFoldsAreInTheEnergysMinimum: why it fails. Lowering G from the decode inverts more
+//     triangles, not fewer: they are in eq. 6.3's minimum at these targets.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -25,6 +27,7 @@
 #include "prep/fold_count.h"
 #include "prep/marker_mapping.h"
 #include "solver/decoder.h"
+#include "solver/reference_solve.h"
 #include "solver/rig.h"
 #include "support/test_data.h"
 #include "tests/prep/makehuman_body.h"
@@ -82,6 +85,47 @@ TEST(MappingPlaybackReal, MarkerJitterDecodesWithoutFolds) {
     const solver::FrameReport& r = decoder.decode(targets);
     EXPECT_FALSE(r.fell_back) << r.reason;
     EXPECT_EQ(folds.inverted(decoder.positions()).size(), 0u) << "trial " << trial;
+  }
+}
+
+// Why DISABLED_ClipPlaysWithoutFolds fails: the inverted triangles are in G's own minimum at the
+// clip's targets, not in how the decoder approaches it. From the decode of a frame, 400 steps of
+// full-resolution Gauss-Newton lower G about 2.5x and invert more triangles, not fewer
+// (2026-12-16: frame 264, 12 -> 45; frame 450, 49 -> 73). So no better minimisation of eq. 6.3
+// can meet that bar; it needs other targets or another energy. Asserted: the decoder inverts no
+// more than that minimum does.
+TEST(MappingPlaybackReal, ClipFoldsAreInTheEnergysMinimum) {
+  BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
+  BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
+  Scene s = make_scene();
+  std::vector<mocap::MarkerBinding> retarget_bindings;
+  for (const auto& b : s.bindings) retarget_bindings.push_back({b.name, s.body.positions[b.vertex]});
+  solver::DecoderSettings ds;
+  ds.threads = 2;
+  ds.full_energy = true;
+  solver::Decoder decoder(s.rig, ds);
+  mocap::Retargeter retarget(*s.stream, retarget_bindings);
+  const FoldCounter folds(s.body.positions, s.body.triangles);
+  mocap::RetargetFrame frame;
+  for (const std::int64_t f : {264, 450}) {
+    decoder.reset();
+    retarget.read(f, frame);
+    const solver::FrameReport& r = decoder.decode(frame.targets, frame.valid);
+    ASSERT_FALSE(r.fell_back) << r.reason;
+    const std::size_t decoded = folds.inverted(decoder.positions()).size();
+    const std::vector<Vec3d> start(decoder.welded_positions().begin(), decoder.welded_positions().end());
+    solver::ReferenceOptions ro;
+    ro.threads = 2;
+    ro.max_iterations = 400;
+    const solver::ReferenceResult ref = solver::reference_solve(*s.rig, frame.targets, frame.valid, start, ro);
+    std::vector<Vec3f> lower(s.body.vertex_count());
+    for (std::size_t i = 0; i < lower.size(); ++i) lower[i] = ref.positions[s.rig->file_to_welded[i]].cast<float>();
+    const std::size_t minimum = folds.inverted(lower).size();
+    std::printf("85_02 frame %lld: decode G %.3g, %zu inverted; full-resolution Gauss-Newton from it (%d steps) G %.3g, "
+                "%zu inverted\n",
+                static_cast<long long>(f), r.energy, decoded, ref.stats.iterations, ref.energy, minimum);
+    EXPECT_LT(ref.energy, r.energy);
+    EXPECT_LE(decoded, minimum);
   }
 }
 
