@@ -166,6 +166,11 @@ void ClipSource::retarget_frame(std::int64_t frame) {
   }
 }
 
+std::string ClipSource::frame_label(std::size_t index) const {
+  const std::int64_t f = clip_frame(index);
+  return f == std::int64_t(index) ? std::string() : "clip frame " + std::to_string(f);
+}
+
 std::int64_t ClipSource::clip_frame(std::size_t index) const {
   std::int64_t f = first_ + std::int64_t(std::llround(double(index) * rate_ / output_rate_));
   return std::min(f, end_ - 1);

@@ -58,6 +58,7 @@ class ClipSource : public runtime::FrameSource {
   std::int64_t clip_frame(std::size_t index) const;
   void produce(std::size_t index, runtime::SourceFrame& out) override;
   BoundingBox bounds() const override { return bounds_; }
+  std::string frame_label(std::size_t index) const override;
   // Height of the floor in the output frame (+y up): the lowest the markers go, less how far the
   // lowest marker sits above the mesh's lowest point at rest.
   float ground_height() const { return ground_; }

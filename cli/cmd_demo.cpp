@@ -96,6 +96,7 @@ Registration reg{{"demo", "The bundled default: a generated character walks (win
                       const auto video_path = dir / "demo.mp4";
                       r.target = runtime::RenderTarget::kOffscreen;
                       r.real_time = false;
+                      r.overlay = runtime::PlayerOptions::Overlay::kCaption;
                       auto source = make_clip_source(r);
                       runtime::VideoWriter video(video_path, r.width, r.height, source->frame_rate());
                       ProgressBar bar("render");

@@ -15,6 +15,7 @@ struct RenderOptions {
   PlaybackRequest request;
   std::string output;
   std::string size = "1280x720";
+  bool no_caption = false;
 };
 
 Registration reg{{"render", "Render a clip on a rig headless, to MP4 or a PNG sequence", [](CLI::App& sub) {
@@ -24,10 +25,12 @@ Registration reg{{"render", "Render a clip on a rig headless, to MP4 or a PNG se
                     sub.add_option("--size", o->size, "image size WxH (even)");
                     sub.add_option("--fps", o->request.fps, "output frame rate (default: the clip's)");
                     sub.add_flag("--wireframe", o->request.wireframe, "draw the wireframe");
+                    sub.add_flag("--no-caption", o->no_caption, "no frame number and time over the frames");
                     sub.add_option("--stats", o->request.stats_json, "write per-frame statistics (JSON)");
                     return std::function<int()>([o] {
                       PlaybackRequest& r = o->request;
                       parse_size(o->size, r.width, r.height);
+                      r.overlay = o->no_caption ? runtime::PlayerOptions::Overlay::kNone : runtime::PlayerOptions::Overlay::kCaption;
                       if (r.fps < 0) throw InputError("--fps", "", "must be positive");
                       r.target = runtime::RenderTarget::kOffscreen;
                       r.real_time = false;

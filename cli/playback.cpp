@@ -118,6 +118,7 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   po.real_time = request.real_time;
   po.loop = request.loop;
   po.speed = request.speed;
+  po.overlay = request.overlay;
   po.on_frame = request.on_frame;
   po.on_progress = request.on_progress;
   runtime::Player player(*renderer, source, po);

@@ -35,6 +35,9 @@ struct PlaybackRequest {
   double max_fps = 0;           // fps 0: play clips faster than this at an integer fraction of
                                 // their rate (see ClipSourceOptions::max_output_fps)
   bool upright = true;          // see ClipSourceOptions::upright (exports turn it off)
+  // Text over the frames: the window's timings and keys by default; `render` asks for the
+  // caption (frame number and time) or nothing.
+  runtime::PlayerOptions::Overlay overlay = runtime::PlayerOptions::Overlay::kFull;
   std::function<void(std::size_t, const runtime::RgbaImage&)> on_frame;
   std::function<void(std::size_t, std::size_t)> on_progress;
 };

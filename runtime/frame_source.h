@@ -32,6 +32,9 @@ class FrameSource {
   // Box containing every frame, for the camera and ground; empty if unknown (the player then
   // uses the first frame's box).
   virtual BoundingBox bounds() const { return {}; }
+  // The source's own name for frame `index` when it differs from the index (a clip played from
+  // its frame 450 on: "clip frame 450"), for captions; empty otherwise. Thread-safe.
+  virtual std::string frame_label(std::size_t) const { return {}; }
 };
 
 }  // namespace boneless::runtime

@@ -139,6 +139,13 @@ void Player::handle_key(Key key) {
 
 std::string Player::overlay_text(const FrameStats& last) const {
   char buf[512];
+  if (options_.overlay == PlayerOptions::Overlay::kNone) return "";
+  if (options_.overlay == PlayerOptions::Overlay::kCaption) {
+    const double rate = source_.frame_rate() > 0 ? source_.frame_rate() : 30.0;
+    std::snprintf(buf, sizeof buf, "frame %zu/%zu  %.2f s", last.frame, source_.frame_count(), double(last.frame) / rate);
+    const std::string label = source_.frame_label(last.frame);
+    return label.empty() ? std::string(buf) : std::string(buf) + "  (" + label + ")";
+  }
   std::snprintf(buf, sizeof buf,
                 "frame %zu/%zu  speed %.3gx%s\n"
                 "source %.1f  wait %.1f  normals %.1f  render %.1f ms\n"
@@ -201,7 +208,7 @@ PlaybackSummary Player::run() {
     if (paused_ && !step_) {
       // Keep the window alive (camera interaction, overlay) on the frame shown last.
       if (have_frame) {
-        renderer_.set_overlay_text(options_.overlay && !stats_.empty() ? overlay_text(stats_.back()) : "");
+        renderer_.set_overlay_text(!stats_.empty() ? overlay_text(stats_.back()) : "");
         renderer_.draw(current.positions, current.markers, camera);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(15));
@@ -259,7 +266,7 @@ PlaybackSummary Player::run() {
     // (present_not_before), so a frame may take up to the rest of this period plus the next one
     // before it is late, and it is never shown early.
     if (options_.real_time) renderer_.present_not_before(due(frame));
-    if (options_.overlay) {
+    if (options_.overlay != PlayerOptions::Overlay::kNone) {
       FrameStats shown = stats_.empty() ? st : stats_.back();  // timings known so far
       shown.frame = frame;
       renderer_.set_overlay_text(overlay_text(shown));

@@ -27,7 +27,10 @@ struct PlayerOptions {
   std::size_t first_frame = 0;
   std::size_t end_frame = std::numeric_limits<std::size_t>::max();  // exclusive; clamped to the clip
   std::size_t max_frames = 0;  // stop after this many frames shown (0: no limit)
-  bool overlay = true;         // statistics text on screen
+  // Text over the frames: kFull, timings and the keys (a window); kCaption, the frame number and
+  // clip time alone (a video or PNG file, where timings and keys mean nothing); kNone.
+  enum class Overlay { kNone, kCaption, kFull };
+  Overlay overlay = Overlay::kFull;
   std::size_t warmup_frames = 10;  // left out of the summary's timing statistics and
                                   // dropped_after_warmup; real time: the schedule starts after them
   std::optional<Camera> camera;   // default: framed on the source's bounds
@@ -53,8 +56,10 @@ class Player {
   bool paused() const { return paused_; }
   double speed() const { return options_.speed; }
 
- private:
+  // The overlay text (options().overlay) for a frame whose latest known timings are `last`.
   std::string overlay_text(const FrameStats& last) const;
+
+ private:
 
   Renderer& renderer_;
   FrameSource& source_;

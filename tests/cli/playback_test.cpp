@@ -91,6 +91,20 @@ TEST(Playback, ExportedPointCacheIsWhatTheDecoderProduces) {
   EXPECT_GT((c23 - c0).norm() / float(cache.frames[0].size()), 0.3f);
 }
 
+// A video's caption names the clip frame when output frames are not clip frames (a range, or
+// a resampled rate).
+TEST(Playback, FrameLabelNamesTheClipFrame) {
+  const Scene& s = scene();
+  auto rig = std::make_shared<const solver::Rig>(solver::load_rig(s.rig));
+  cli::ClipSourceOptions whole, range, halved;
+  whole.decoder.threads = range.decoder.threads = halved.decoder.threads = 1;
+  range.first_frame = 5;
+  halved.output_fps = 30;  // the clip is 60 Hz
+  EXPECT_EQ(cli::ClipSource(rig, s.clip, whole).frame_label(3), "");
+  EXPECT_EQ(cli::ClipSource(rig, s.clip, range).frame_label(3), "clip frame 8");
+  EXPECT_EQ(cli::ClipSource(rig, s.clip, halved).frame_label(3), "clip frame 6");
+}
+
 TEST(Playback, ZUpCharacterIsShownUprightAndExportedInItsOwnFrame) {
   const Scene& s = scene();
   // The same humanoid turned z-up (a quarter turn about x), baked with the same landmarks.

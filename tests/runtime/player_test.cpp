@@ -23,6 +23,22 @@ RendererOptions quiet_options() {
   return o;
 }
 
+// A window shows timings and the keys; a video or PNG file gets the frame number and clip time
+// alone (keys and live timings mean nothing there), or no text at all.
+TEST(Player, OverlayTextFitsWhereTheFramesGo) {
+  BONELESS_OFFSCREEN_OR_SKIP(r, 160, 120, quiet_options());
+  WavingSource source(make_capsule(0.2f, 1.0f, 16, 8, 4), 24, 30.0, 50);
+  r->set_mesh(source.rest().vertex_count(), source.rest().triangles, {}, {});
+  FrameStats last;
+  last.frame = 3;
+  PlayerOptions po;
+  EXPECT_NE(Player(*r, source, po).overlay_text(last).find("space pause"), std::string::npos);
+  po.overlay = PlayerOptions::Overlay::kCaption;
+  EXPECT_EQ(Player(*r, source, po).overlay_text(last), "frame 3/24  0.10 s");
+  po.overlay = PlayerOptions::Overlay::kNone;
+  EXPECT_EQ(Player(*r, source, po).overlay_text(last), "");
+}
+
 TEST(Player, RenderToFileShowsEveryFrameInOrder) {
   BONELESS_OFFSCREEN_OR_SKIP(r, 160, 120, quiet_options());
   WavingSource source(make_capsule(0.2f, 1.0f, 16, 8, 4), 24, 30.0, 50);
