@@ -156,17 +156,22 @@ TEST(GapFill, ShortGapInterpolatedLongGapLeftInvalid) {
   EXPECT_FALSE(f.valid[0]);
 }
 
+// Labels m0, m1, ... bound to the rest points themselves.
+std::pair<std::vector<std::string>, std::vector<MarkerBinding>> bind_on_rest(const std::vector<Vec3d>& rest) {
+  std::pair<std::vector<std::string>, std::vector<MarkerBinding>> out;
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    out.first.push_back("m" + std::to_string(i));
+    out.second.push_back({out.first.back(), rest[i].cast<float>()});
+  }
+  return out;
+}
+
 TEST(Retargeter, AlignsFirstFullyValidFrameOntoRestVertices) {
   // Rest vertices (model, metres, Y up); the capture is the same body in mm, Z up, moved by a
   // similarity and walking; marker 3 is invalid for the first 5 frames.
   const auto rest = body_points(1);
   const Similarity s = known_similarity();
-  std::vector<std::string> labels;
-  std::vector<MarkerBinding> bind;
-  for (std::size_t i = 0; i < rest.size(); ++i) {
-    labels.push_back("m" + std::to_string(i));
-    bind.push_back({labels.back(), rest[i].cast<float>()});
-  }
+  const auto [labels, bind] = bind_on_rest(rest);
   const Mat3d y_to_z = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();  // +Y -> +Z
   FunctionStream cap(labels, 50, 100, "mm", [&](std::int64_t k, MarkerFrame& f) {
     for (std::size_t i = 0; i < rest.size(); ++i) {
@@ -196,12 +201,7 @@ TEST(Retargeter, AlignsTheGivenFrameOntoRestVertices) {
   // rest vertices; aligned on the default (frame 0), it does not. A frame outside the clip is an
   // error, and a given frame is used even when it has invalid markers.
   const auto rest = body_points(1);
-  std::vector<std::string> labels;
-  std::vector<MarkerBinding> bind;
-  for (std::size_t i = 0; i < rest.size(); ++i) {
-    labels.push_back("m" + std::to_string(i));
-    bind.push_back({labels.back(), rest[i].cast<float>()});
-  }
+  const auto [labels, bind] = bind_on_rest(rest);
   FunctionStream cap(labels, 30, 100, "m", [&](std::int64_t k, MarkerFrame& f) {
     for (std::size_t i = 0; i < rest.size(); ++i) {
       const Vec3d off = (i == 2 && k < 20) ? Vec3d(0.3, 0.0, 0.0) : Vec3d::Zero();

@@ -40,6 +40,7 @@ struct Scene {
   std::unique_ptr<mocap::MarkerStream> stream;
   MappingResult map;
   std::vector<solver::MarkerBinding> bindings;
+  std::vector<mocap::MarkerBinding> retarget_bindings;  // the same markers, for the retargeter
   std::shared_ptr<const solver::Rig> rig;
 };
 
@@ -53,6 +54,7 @@ Scene make_scene() {
   s.map = map_markers(s.body, s.stream->labels(), first.positions, first.valid, mo);
   for (const MappedMarker& m : s.map.markers)
     if (m.used) s.bindings.push_back({m.name, m.vertex});
+  for (const auto& b : s.bindings) s.retarget_bindings.push_back({b.name, s.body.positions[b.vertex]});
   solver::BakeOptions bo;
   bo.threads = 2;
   s.rig = std::make_shared<const solver::Rig>(solver::bake_rig(s.body, s.bindings, bo));
@@ -97,14 +99,12 @@ TEST(MappingPlaybackReal, MarkerJitterDecodesWithoutFolds) {
 TEST(MappingPlaybackReal, ClipFoldsAreInTheEnergysMinimum) {
   BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
   BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
-  Scene s = make_scene();
-  std::vector<mocap::MarkerBinding> retarget_bindings;
-  for (const auto& b : s.bindings) retarget_bindings.push_back({b.name, s.body.positions[b.vertex]});
+  const Scene s = make_scene();
   solver::DecoderSettings ds;
   ds.threads = 2;
   ds.full_energy = true;
   solver::Decoder decoder(s.rig, ds);
-  mocap::Retargeter retarget(*s.stream, retarget_bindings);
+  mocap::Retargeter retarget(*s.stream, s.retarget_bindings);
   const FoldCounter folds(s.body.positions, s.body.triangles);
   mocap::RetargetFrame frame;
   for (const std::int64_t f : {264, 450}) {
@@ -132,13 +132,11 @@ TEST(MappingPlaybackReal, ClipFoldsAreInTheEnergysMinimum) {
 TEST(MappingPlaybackReal, DISABLED_ClipPlaysWithoutFolds) {
   BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
   BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
-  Scene s = make_scene();
-  std::vector<mocap::MarkerBinding> retarget_bindings;
-  for (const auto& b : s.bindings) retarget_bindings.push_back({b.name, s.body.positions[b.vertex]});
+  const Scene s = make_scene();
   solver::DecoderSettings ds;
   ds.threads = 2;
   solver::Decoder decoder(s.rig, ds);
-  mocap::Retargeter retarget(*s.stream, retarget_bindings);
+  mocap::Retargeter retarget(*s.stream, s.retarget_bindings);
   const FoldCounter folds(s.body.positions, s.body.triangles);
   mocap::RetargetFrame frame;
   std::size_t worst = 0, fell_back = 0;
