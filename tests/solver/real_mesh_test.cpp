@@ -1,12 +1,11 @@
 // Real meshes from ../shared/data (label `real`): rigid motions reproduce the moved mesh on a
 // closed (camel) and an open (camel head) scan, and a 90-degree limb rotation decodes with
-// G <= 1e-3 and (almost) no flipped triangles, with the linear Laplacian baseline's G reported
-// beside it. Known weakness: a few triangles still flip (counts printed; bounded here at 0.1 %
-// of the triangles): on the camel 3 of 19,536 (2026-12-14), slivers on the unmarked right front
-// hoof, which the coarse levels bend, and beside the moved hind hoof; the armadillo's one is a
-// spike of the scan whose rest dihedral is 122 degrees, undeformed, that this vertex-normal test
-// flags (prep/fold_count.h's local-frame test does not). The camel's folds are G's own: see
-// LargeEditCamelFoldsNoMoreThanTheConvergedEnergy.
+// G <= 1e-3, with the linear Laplacian baseline's G printed beside it.
+// - Armadillo: no flipped triangle, and the Laplacian's G at least 10x ours (50x on 2026-12-16),
+//   the bar in full.
+// - Camel: a few triangles flip (3 of 19,536, 2026-12-16; bounded here at 0.1 %), slivers on the
+//   unmarked right front hoof and beside the moved hind hoof, and the Laplacian's G is only 1.2x
+//   ours. The folds are G's own: see LargeEditCamelFoldsNoMoreThanTheConvergedEnergy.
 #include <gtest/gtest.h>
 
 #include "core/mesh_io.h"
@@ -43,7 +42,9 @@ void check_rigid(const std::string& rel) {
   }
 }
 
-void check_large_edit(const std::string& rel, double pivot) {
+// max_fold_fraction: flipped triangles allowed, as a fraction of the triangles; laplacian_ratio:
+// the least Laplacian G / mean-value G.
+void check_large_edit(const std::string& rel, double pivot, double max_fold_fraction, double laplacian_ratio) {
   Mesh mesh;
   const auto rig = bake_file(rel, 16, mesh);
   const auto targets = test::rotate_limb(mesh, rig->marker_file_vertices, pivot);
@@ -58,7 +59,8 @@ void check_large_edit(const std::string& rel, double pivot) {
             << " (" << r.ms_total << " ms, " << r.iterations << " GN steps), Laplacian G = " << g_lap
             << ", folds = " << folds << "\n";
   EXPECT_LE(r.energy, 1e-3);
-  EXPECT_LE(folds, mesh.triangle_count() / 1000);
+  EXPECT_LE(double(folds), max_fold_fraction * double(mesh.triangle_count()));
+  EXPECT_GE(g_lap, laplacian_ratio * r.energy);
   ::testing::Test::RecordProperty("mean_value_G", std::to_string(r.energy));
   ::testing::Test::RecordProperty("laplacian_G", std::to_string(g_lap));
   ::testing::Test::RecordProperty("flipped_triangles", std::to_string(folds));
@@ -76,7 +78,7 @@ TEST(RealMesh, RigidMotionOpenCamelHead) {
 
 TEST(RealMesh, LargeEditCamel) {
   BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
-  check_large_edit("meshes/cgal/camel.off", 0.4);
+  check_large_edit("meshes/cgal/camel.off", 0.4, 1e-3, 1.0);
 }
 
 // The flipped triangles of the camel's edit sit in a minimum of G itself, not in how the decoder
@@ -112,7 +114,7 @@ TEST(RealMesh, LargeEditCamelFoldsNoMoreThanTheConvergedEnergy) {
 
 TEST(RealMesh, LargeEditArmadillo) {
   BONELESS_REQUIRE_DATA("meshes/cgal/armadillo.off");
-  check_large_edit("meshes/cgal/armadillo.off", 0.4);
+  check_large_edit("meshes/cgal/armadillo.off", 0.4, 0.0, 10.0);
 }
 
 }  // namespace

@@ -72,17 +72,20 @@ inline Mesh open_cap(int subdivisions) {
 
 // Flipped triangles: deformed triangles whose normal points against the mean of their
 // corners' deformed vertex normals (inverted within their neighbourhood), or that collapsed to
-// zero area, among triangles that were not degenerate at rest.
+// zero area, among triangles that were not degenerate at rest and passed the same test there (a
+// scan's spike or crease can point against its corners' normals at rest already: the
+// armadillo has one, which no deformation turned).
 inline std::size_t count_folds(std::span<const Vec3f> rest, std::span<const Vec3f> deformed, std::span<const Tri> tris) {
   const auto n0 = face_normals(rest, tris);
   const auto n1 = face_normals(deformed, tris);
+  const auto vn0 = vertex_normals(rest, tris);
   const auto vn = vertex_normals(deformed, tris);
+  auto against = [&](const std::vector<Vec3f>& n, const std::vector<Vec3f>& v, std::size_t f) {
+    return n[f].isZero() || n[f].dot(v[tris[f][0]] + v[tris[f][1]] + v[tris[f][2]]) < 0.0f;
+  };
   std::size_t flipped = 0;
-  for (std::size_t f = 0; f < tris.size(); ++f) {
-    if (n0[f].isZero()) continue;
-    const Vec3f mean = vn[tris[f][0]] + vn[tris[f][1]] + vn[tris[f][2]];
-    if (n1[f].isZero() || n1[f].dot(mean) < 0.0f) ++flipped;
-  }
+  for (std::size_t f = 0; f < tris.size(); ++f)
+    if (!against(n0, vn0, f) && against(n1, vn, f)) ++flipped;
   return flipped;
 }
 
