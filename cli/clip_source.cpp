@@ -86,9 +86,9 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
     warnings_.push_back("markers not in the clip, solved as free vertices: " + list);
   }
-  if (options.retarget.align_frame && (*options.retarget.align_frame < 0 || *options.retarget.align_frame >= stream_->frame_count()))
-    throw InputError("--align-frame", "", "frame " + std::to_string(*options.retarget.align_frame) + " is outside " +
-                                              clip.string() + " (" + std::to_string(stream_->frame_count()) + " frames)");
+  if (const auto& k = options.retarget.align_frame; k && (*k < 0 || *k >= stream_->frame_count()))
+    throw InputError("--align-frame", "", "frame " + std::to_string(*k) + " is outside " + clip.string() + " (" +
+                                              std::to_string(stream_->frame_count()) + " frames)");
   // A BVH joint sits inside the body and the skeleton's pose may differ from the mesh's (a
   // T-pose on an A-posed mesh): align on the joints mapped closest, and let each well-mapped
   // rig marker vertex ride on the skin beside its joint.

@@ -30,7 +30,8 @@ Registration reg{{"render", "Render a clip on a rig headless, to MP4 or a PNG se
                     return std::function<int()>([o] {
                       PlaybackRequest& r = o->request;
                       parse_size(o->size, r.width, r.height);
-                      r.overlay = o->no_caption ? runtime::PlayerOptions::Overlay::kNone : runtime::PlayerOptions::Overlay::kCaption;
+                      using Overlay = runtime::PlayerOptions::Overlay;
+                      r.overlay = o->no_caption ? Overlay::kNone : Overlay::kCaption;
                       if (r.fps < 0) throw InputError("--fps", "", "must be positive");
                       r.target = runtime::RenderTarget::kOffscreen;
                       r.real_time = false;

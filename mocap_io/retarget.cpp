@@ -238,7 +238,8 @@ Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerBinding> bindings
     if (c == marker_of_.size() || options.align_frame) break;
   }
   if (best < 0 || best_count < 3) {
-    warnings_.push_back("no frame with 3 valid bound markers: no similarity alignment");
+    warnings_.push_back(options.align_frame ? "fewer than 3 bound markers valid in the alignment frame: no similarity alignment"
+                                            : "no frame with 3 valid bound markers: no similarity alignment");
     return;
   }
   if (best_count < marker_of_.size())
