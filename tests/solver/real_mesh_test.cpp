@@ -1,7 +1,7 @@
 // Real meshes from ../shared/data (label `real`): rigid motions reproduce the moved mesh on a
 // closed (camel) and an open (camel head) scan, and a 90-degree limb rotation decodes with
 // G <= 1e-3, with the linear Laplacian baseline's G printed beside it.
-// - Armadillo: no flipped triangle, and the Laplacian's G at least 10x ours (50x on 2026-12-16),
+// - Armadillo: no flipped triangle, and the Laplacian's G at least 10x ours (51x on 2026-12-16),
 //   the bar in full.
 // - Camel: a few triangles flip (3 of 19,536, 2026-12-16; bounded here at 0.1 %), slivers on the
 //   unmarked right front hoof and beside the moved hind hoof, and the Laplacian's G is only 1.2x
