@@ -1,0 +1,27 @@
+# libFuzzer smoke runs, label `fuzz`: fuzz/ is built with clang as an external project (its own
+# sanitizers; the main build may use g++), then each reader's fuzzer runs for
+# BONELESS_FUZZ_SECONDS on a corpus seeded from fuzz/seeds and the data folder (fuzz/run.sh).
+# Without clang the project cannot build them and configuration fails: scripts/install-deps.sh
+# installs clang and libclang-rt-14-dev.
+include(ExternalProject)
+find_program(BONELESS_CLANGXX NAMES clang++ clang++-14 REQUIRED)
+set(BONELESS_FUZZ_SECONDS 60 CACHE STRING "seconds each fuzz smoke test runs (label fuzz)")
+set(fuzz_dir ${CMAKE_CURRENT_BINARY_DIR}/build)
+set(fuzz_targets c3d bvh obj ply off gltf rig marker_map)
+set(fuzz_binaries)
+foreach(t ${fuzz_targets})
+  list(APPEND fuzz_binaries ${fuzz_dir}/${t}_fuzz)
+endforeach()
+ExternalProject_Add(boneless_fuzzers
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
+  BINARY_DIR ${fuzz_dir}
+  CMAKE_ARGS -DCMAKE_CXX_COMPILER=${BONELESS_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  BUILD_ALWAYS ON
+  BUILD_BYPRODUCTS ${fuzz_binaries}
+  INSTALL_COMMAND "")
+foreach(t ${fuzz_targets})
+  add_test(NAME fuzz_${t}
+           COMMAND sh ${PROJECT_SOURCE_DIR}/fuzz/run.sh ${fuzz_dir}/${t}_fuzz ${BONELESS_FUZZ_SECONDS}
+                   ${CMAKE_CURRENT_BINARY_DIR}/corpus_${t})
+  set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 600)
+endforeach()
