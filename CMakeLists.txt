@@ -11,7 +11,6 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(BONELESS_BUILD_RENDER "Build the Vulkan renderer (runtime/)" ON)
 option(BONELESS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BONELESS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(BONELESS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -33,22 +32,18 @@ include(cmake/cholmod.cmake)
 # Where tests look for ../shared/data (BONELESS_DATA overrides at run time).
 set(BONELESS_DEFAULT_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real test files")
 
-# Module order follows the dependency rules of DESIGN.md: core, then solver / mocap_io /
-# runtime (never each other), then prep, then cli.
+# Module order follows the dependency rules of DESIGN.md (each folder's DEPENDS file lists the
+# folders it may include; tests/layout checks them).
 add_subdirectory(core)
-# -DBONELESS_SKIP_<module>=ON leaves a module out (to build the rest while it is mid-edit).
-foreach(module mocap_io solver)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT BONELESS_SKIP_${module})
-    add_subdirectory(${module})
-  endif()
-endforeach()
-if(BONELESS_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/CMakeLists.txt)
-  add_subdirectory(shaders)
-  add_subdirectory(runtime)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/prep/CMakeLists.txt)
-  add_subdirectory(prep)
-endif()
+add_subdirectory(meshio)
+add_subdirectory(assets)
+add_subdirectory(mocap_io)
+add_subdirectory(solver)
+add_subdirectory(shaders)
+add_subdirectory(runtime)
+add_subdirectory(offline)
+add_subdirectory(eval)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 if(BONELESS_BUILD_TESTS)

@@ -14,15 +14,15 @@
 #include "benchmarks/arap_deform.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/gltf_io.h"
-#include "prep/accuracy.h"
+#include "meshio/gltf_io.h"
+#include "eval/accuracy.h"
 #include "solver/rig.h"
 
 int main(int argc, char** argv) {
   using namespace boneless;
   CLI::App app{"accuracy harness with CGAL ARAP as a further baseline"};
   std::string file, output;
-  prep::AccuracyOptions opt;
+  eval::AccuracyOptions opt;
   unsigned iterations = 10;
   bool json = false, per_frame = false;
   app.add_option("glb", file, "skinned, animated .glb / .gltf")->required();
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   try {
     const GltfAsset asset = read_gltf(file);
     opt.extra.name = "arap";
-    opt.extra.make = [iterations](const solver::Rig& rig, std::span<const std::uint8_t> valid) -> prep::BaselineSolve {
+    opt.extra.make = [iterations](const solver::Rig& rig, std::span<const std::uint8_t> valid) -> eval::BaselineSolve {
       std::vector<std::uint32_t> controls;
       std::vector<std::size_t> which;
       for (std::size_t k = 0; k < rig.hierarchy.markers.size(); ++k)
@@ -53,10 +53,10 @@ int main(int argc, char** argv) {
         return arap->deform(t, iterations);
       };
     };
-    const prep::AccuracyReport r = prep::run_accuracy(asset, opt, file);
-    const std::string text = prep::accuracy_json(r, per_frame);
+    const eval::AccuracyReport r = eval::run_accuracy(asset, opt, file);
+    const std::string text = eval::accuracy_json(r, per_frame);
     if (!output.empty()) write_file_atomically(output, text);
-    std::cout << (json ? text : prep::accuracy_text(r));
+    std::cout << (json ? text : eval::accuracy_text(r));
     return 0;
   } catch (const InputError& e) {
     std::cerr << "accuracy_arap: " << e.what() << "\n";

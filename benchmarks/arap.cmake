@@ -1,9 +1,9 @@
 # Benchmark-only comparisons with CGAL's Surface_mesh_deformation (ARAP). include() this from
 # benchmarks/CMakeLists.txt; it is skipped when CGAL (libcgal-dev) is not installed.
 #   arap_comparison_benchmark  decode vs ARAP time and shape metrics on the generated humanoid
-#   accuracy_arap              the accuracy harness (prep/accuracy.h) with ARAP as a further baseline
+#   accuracy_arap              the accuracy harness (eval/accuracy.h) with ARAP as a further baseline
 find_package(CGAL QUIET)
-if(CGAL_FOUND AND TARGET boneless_solver)
+if(CGAL_FOUND)
   include(CGAL_Eigen3_support OPTIONAL RESULT_VARIABLE _boneless_cgal_eigen)
   add_library(boneless_arap_deform STATIC ${CMAKE_CURRENT_LIST_DIR}/arap_deform.cpp)
   target_include_directories(boneless_arap_deform PUBLIC ${PROJECT_SOURCE_DIR})
@@ -15,14 +15,12 @@ if(CGAL_FOUND AND TARGET boneless_solver)
   endif()
 
   add_executable(arap_comparison_benchmark ${CMAKE_CURRENT_LIST_DIR}/arap_comparison_benchmark.cpp)
-  target_link_libraries(arap_comparison_benchmark PRIVATE boneless_arap_deform boneless::solver boneless::core
+  target_link_libraries(arap_comparison_benchmark PRIVATE boneless_arap_deform boneless::solver boneless::assets boneless::eval
                                                           benchmark::benchmark benchmark::benchmark_main)
   target_include_directories(arap_comparison_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 
-  if(TARGET boneless_prep)
-    add_executable(accuracy_arap ${CMAKE_CURRENT_LIST_DIR}/accuracy_arap.cpp)
-    target_link_libraries(accuracy_arap PRIVATE boneless_arap_deform boneless::prep boneless::solver boneless::core
-                                                CLI11::CLI11)
-    target_include_directories(accuracy_arap PRIVATE ${PROJECT_SOURCE_DIR})
-  endif()
+  add_executable(accuracy_arap ${CMAKE_CURRENT_LIST_DIR}/accuracy_arap.cpp)
+  target_link_libraries(accuracy_arap PRIVATE boneless_arap_deform boneless::eval boneless::solver boneless::meshio
+                                              CLI11::CLI11)
+  target_include_directories(accuracy_arap PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

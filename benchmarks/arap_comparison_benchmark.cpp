@@ -116,7 +116,7 @@ void BM_CgalArap(benchmark::State& state) {
   std::vector<Vec3d> rest;
   for (const Vec3f& p : s.scene.mesh.positions) rest.push_back(p.cast<double>());
   std::vector<std::uint32_t> controls;
-  for (const auto& m : s.scene.markers) controls.push_back(m.vertex);
+  for (const auto& m : s.scene.markers) controls.push_back(m.file_vertex);
   std::unique_ptr<bench::ArapDeformer> arap;
   try {
     arap = std::make_unique<bench::ArapDeformer>(rest, s.scene.mesh.triangles, controls);

@@ -7,7 +7,7 @@
 
 #include "core/halfedge.h"
 #include "core/mesh.h"
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "core/thread_pool.h"
 
 namespace {

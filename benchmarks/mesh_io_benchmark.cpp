@@ -7,8 +7,8 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/gltf_io.h"
-#include "core/mesh_io.h"
+#include "meshio/gltf_io.h"
+#include "meshio/mesh_io.h"
 
 namespace {
 

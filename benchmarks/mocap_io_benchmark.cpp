@@ -161,7 +161,7 @@ BENCHMARK(BM_BvhStreamFrame);
 // Retargeting cost per frame (gap filling window + similarity), 60 bound markers.
 void BM_RetargetFrame(benchmark::State& state) {
   C3dMarkerStream s(generated_c3d(20000, 60));
-  std::vector<MarkerBinding> b;
+  std::vector<MarkerAnchor> b;
   for (std::size_t i = 0; i < 60; ++i) b.push_back({s.labels()[i], Vec3f(static_cast<float>(i % 7), static_cast<float>(i) * 0.01f, static_cast<float>(i / 7))});
   Retargeter r(s, b);
   RetargetFrame f;

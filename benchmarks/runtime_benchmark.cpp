@@ -12,7 +12,7 @@
 #include <cmath>
 #include <memory>
 
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "core/thread_pool.h"
 #include "runtime/normals.h"
 #include "runtime/player.h"

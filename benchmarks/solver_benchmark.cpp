@@ -10,8 +10,8 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 
-#include "core/mesh_io.h"
-#include "core/shapes.h"
+#include "meshio/mesh_io.h"
+#include "assets/shapes.h"
 #include "solver/decoder.h"
 #include "solver/rig_file.h"
 #include "tests/solver/humanoid_scene.h"
@@ -138,7 +138,7 @@ const BakedReal* baked_real(std::size_t index) {
 std::vector<Vec3f> twist_targets(const BakedReal& b, double t) {
   std::vector<Vec3f> out;
   const double amp = 0.7 * std::sin(2.0 * 3.14159265358979 * t);
-  for (std::uint32_t v : b.rig->marker_file_vertices) {
+  for (std::uint32_t v : b.rig->marker_vertices()) {
     const Vec3d p = b.mesh.positions[v].cast<double>() - b.center;
     const double s = p.dot(b.axis) / b.half_length;  // -1 .. 1 along the axis
     const Eigen::AngleAxisd twist(amp * s, b.axis);

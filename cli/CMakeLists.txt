@@ -1,26 +1,25 @@
-# The `boneless` executable. Subcommands register themselves (cli/command.h); they are
-# compiled into the executable itself so their static registrations are never dropped.
-set(cli_sources main.cpp progress.cpp)
-foreach(cmd inspect generate bake deform markers map accuracy xparam complete shuffle fit_contours morph)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
-    list(APPEND cli_sources cmd_${cmd}.cpp)
-  endif()
-endforeach()
-if(TARGET boneless_mocap_io)
-  list(APPEND cli_sources inspect_mocap.cpp)
-endif()
-# Playback needs every runtime module: the glue (clip_source, playback) lives here because
-# solver, mocap_io and runtime may not see each other.
-if(TARGET boneless_runtime AND TARGET boneless_solver AND TARGET boneless_mocap_io)
-  list(APPEND cli_sources clip_source.cpp playback.cpp cmd_play.cpp cmd_render.cpp cmd_export.cpp cmd_demo.cpp)
-endif()
-add_executable(boneless ${cli_sources})
+# The `boneless` executable: one cmd_<name>.cpp per subcommand (options, a call, output).
+# Subcommands register themselves (cli/command.h); they are compiled into the executable itself
+# so their static registrations are never dropped.
+add_executable(boneless
+  main.cpp
+  progress.cpp
+  inspect_mocap.cpp
+  clip_options.cpp
+  cmd_accuracy.cpp
+  cmd_bake.cpp
+  cmd_crossparam.cpp
+  cmd_deform.cpp
+  cmd_demo.cpp
+  cmd_export.cpp
+  cmd_generate.cpp
+  cmd_inspect.cpp
+  cmd_map.cpp
+  cmd_markers.cpp
+  cmd_play.cpp
+  cmd_render.cpp)
 target_include_directories(boneless PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(boneless PRIVATE boneless::core CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(module mocap_io solver runtime prep)
-  if(TARGET boneless_${module})
-    target_link_libraries(boneless PRIVATE boneless::${module})
-    string(TOUPPER ${module} up)
-    target_compile_definitions(boneless PRIVATE BONELESS_HAVE_${up}=1)
-  endif()
-endforeach()
+target_link_libraries(boneless PRIVATE
+  boneless::core boneless::meshio boneless::assets boneless::mocap_io boneless::solver boneless::runtime
+  boneless::markers boneless::crossparam boneless::preview boneless::eval boneless::pipeline
+  CLI11::CLI11 nlohmann_json::nlohmann_json)

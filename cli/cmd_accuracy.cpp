@@ -1,5 +1,5 @@
 // `boneless accuracy GLB [--markers K] [--json] [--drop F] [--fps N] [--animation A] [-o OUT]`:
-// measured animation accuracy against a skinned glTF character's own animation (prep/accuracy.h):
+// measured animation accuracy against a skinned glTF character's own animation (eval/accuracy.h):
 // mean and max vertex error in % of height for boneless and the Laplacian baseline.
 #include <cstdio>
 #include <iostream>
@@ -8,8 +8,8 @@
 #include "cli/command.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/gltf_io.h"
-#include "prep/accuracy.h"
+#include "meshio/gltf_io.h"
+#include "eval/accuracy.h"
 
 namespace boneless::cli {
 namespace {
@@ -55,7 +55,7 @@ Registration reg{{"accuracy", "vertex error of boneless vs a skinned glTF animat
                     sub.add_option("-o,--output", o->output, "also write the JSON here (atomically)");
                     return std::function<int()>([o] {
                       const GltfAsset asset = read_gltf(o->file);
-                      prep::AccuracyOptions opt;
+                      eval::AccuracyOptions opt;
                       opt.markers = o->markers;
                       opt.drop_fraction = o->drop;
                       opt.seed = o->seed;
@@ -70,13 +70,13 @@ Registration reg{{"accuracy", "vertex error of boneless vs a skinned glTF animat
                       opt.relax_sweeps = o->relax_sweeps;
                       if (!(o->extremity >= 0 && o->curvature >= 0))
                         throw InputError("", "", "suggester weights must be non-negative");
-                      const prep::AccuracyReport r = prep::run_accuracy(asset, opt, o->file);
-                      const std::string json = prep::accuracy_json(r, o->per_frame);
+                      const eval::AccuracyReport r = eval::run_accuracy(asset, opt, o->file);
+                      const std::string json = eval::accuracy_json(r, o->per_frame);
                       if (!o->output.empty()) write_file_atomically(o->output, json);
                       if (o->json)
                         std::cout << json;
                       else
-                        std::cout << prep::accuracy_text(r);
+                        std::cout << eval::accuracy_text(r);
                       return r.frames_fell_back == r.frames.size() ? kExitFailure : kExitOk;
                     });
                   }}};

@@ -10,7 +10,7 @@
 #include "cli/command.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/mesh_io.h"
+#include "meshio/mesh_io.h"
 #include "solver/decoder.h"
 #include "solver/rig_file.h"
 
@@ -43,11 +43,12 @@ void read_targets(const std::string& path, const solver::Rig& rig, bool free_mis
   const std::size_t n = rig.marker_count();
   targets.assign(n, Vec3f::Zero());
   valid.assign(n, free_missing ? 0 : 1);
-  for (std::size_t k = 0; k < n; ++k) targets[k] = rig.mesh.positions[rig.marker_file_vertices[k]];
+  for (std::size_t k = 0; k < n; ++k) targets[k] = rig.mesh.positions[rig.markers[k].file_vertex];
   for (auto it = doc["targets"].begin(); it != doc["targets"].end(); ++it) {
-    const auto found = std::find(rig.marker_names.begin(), rig.marker_names.end(), it.key());
-    if (found == rig.marker_names.end()) throw InputError(path, "target '" + it.key() + "'", "no such marker in the rig");
-    const std::size_t k = std::size_t(found - rig.marker_names.begin());
+    const auto found = std::find_if(rig.markers.begin(), rig.markers.end(),
+                                    [&](const MarkerBinding& m) { return m.name == it.key(); });
+    if (found == rig.markers.end()) throw InputError(path, "target '" + it.key() + "'", "no such marker in the rig");
+    const std::size_t k = std::size_t(found - rig.markers.begin());
     if (it.value().is_null()) {
       valid[k] = 0;
       continue;

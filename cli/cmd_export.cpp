@@ -5,10 +5,11 @@
 #include <memory>
 
 #include "cli/command.h"
-#include "cli/playback.h"
+#include "cli/clip_options.h"
+#include "pipeline/playback.h"
 #include "cli/progress.h"
 #include "core/error.h"
-#include "core/mesh_io.h"
+#include "meshio/mesh_io.h"
 #include "runtime/frame_output.h"
 #include "runtime/point_cache.h"
 
@@ -16,7 +17,7 @@ namespace boneless::cli {
 namespace {
 
 struct ExportOptions {
-  PlaybackRequest request;
+  pipeline::PlaybackRequest request;
   std::string output;
 };
 
@@ -33,7 +34,7 @@ Registration reg{{"export", "Export a decoded clip as a PC2 point cache or an OB
                         throw InputError(o->output, "", "expected a .pc2 file or an OBJ pattern like frames_%05d.obj");
                       if (obj_sequence) runtime::expand_frame_pattern(o->output, 0);  // a bad pattern fails now
                       o->request.upright = false;  // the cache keeps the mesh's own frame
-                      auto source = make_clip_source(o->request);
+                      auto source = pipeline::make_clip_source(o->request);
                       const solver::Rig& rig = source->rig();
                       Mesh frame_mesh = rig.mesh;
                       frame_mesh.normals.clear();  // rest normals would be wrong on posed frames

@@ -1,4 +1,4 @@
-// `boneless generate SHAPE -o OUT [--vertices N]`: the procedural meshes of core/shapes.h as
+// `boneless generate SHAPE -o OUT [--vertices N]`: the procedural meshes of assets/shapes.h as
 // files (the bundled default character, test shapes), optionally with a marker map of the
 // humanoid's named landmarks.
 #include <cstdio>
@@ -6,9 +6,9 @@
 
 #include "cli/command.h"
 #include "core/error.h"
-#include "core/marker_map.h"
-#include "core/mesh_io.h"
-#include "core/shapes.h"
+#include "meshio/marker_map.h"
+#include "meshio/mesh_io.h"
+#include "assets/shapes.h"
 
 namespace boneless::cli {
 namespace {

@@ -9,14 +9,11 @@
 
 #include "cli/command.h"
 #include "core/error.h"
-#include "core/gltf_io.h"
+#include "meshio/gltf_io.h"
 #include "core/halfedge.h"
 #include "core/mesh.h"
-#include "core/mesh_io.h"
-#if __has_include("cli/inspect_mocap.h") && BONELESS_HAVE_MOCAP_IO
+#include "meshio/mesh_io.h"
 #include "cli/inspect_mocap.h"
-#define BONELESS_INSPECT_MOCAP 1
-#endif
 
 namespace boneless::cli {
 namespace {
@@ -137,9 +134,7 @@ Registration reg{{"inspect", "Summarise a mesh (OBJ/PLY/OFF/glTF) or mocap clip 
                     return std::function<int()>([o] {
                       std::filesystem::path path(o->file);
                       if (!std::filesystem::exists(path)) throw InputError(o->file, "", "no such file");
-#ifdef BONELESS_INSPECT_MOCAP
                       if (is_mocap_path(path)) return inspect_mocap(path, o->json, o->frames);
-#endif
                       nlohmann::json j = mesh_summary(path);
                       if (o->json)
                         std::cout << j.dump(2) << "\n";

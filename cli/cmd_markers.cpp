@@ -1,14 +1,14 @@
 // `boneless markers suggest MESH --count K -o MAP.json`: well-spread marker vertices for a mesh
-// (prep/marker_suggest.h), written as a marker map (core/marker_map.h) named M01, M02, ...
+// (offline/markers/marker_suggest.h), written as a marker map (meshio/marker_map.h) named M01, M02, ...
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "cli/command.h"
 #include "core/error.h"
-#include "core/marker_map.h"
-#include "core/mesh_io.h"
-#include "prep/marker_suggest.h"
+#include "meshio/marker_map.h"
+#include "meshio/mesh_io.h"
+#include "offline/markers/marker_suggest.h"
 
 namespace boneless::cli {
 namespace {
@@ -31,7 +31,7 @@ Registration reg{{"markers", "marker-map tools: `markers suggest MESH --count K 
                     suggest->add_option("--curvature-weight", o->curvature, "bias toward curved regions (default 0.5)");
                     return std::function<int()>([o] {
                       const Mesh mesh = read_mesh(o->mesh);
-                      prep::SuggestOptions opt;
+                      markers::SuggestOptions opt;
                       opt.count = o->count;
                       opt.extremity_weight = o->extremity;
                       opt.curvature_weight = o->curvature;
@@ -39,11 +39,11 @@ Registration reg{{"markers", "marker-map tools: `markers suggest MESH --count K 
                         throw InputError("", "", "weights must be non-negative");
                       std::vector<std::uint32_t> ids;
                       try {
-                        ids = prep::suggest_markers(mesh, opt);
+                        ids = markers::suggest_markers(mesh, opt);
                       } catch (const InputError& e) {
                         throw InputError(o->mesh, "", e.reason());
                       }
-                      const auto names = prep::suggested_marker_names(ids.size());
+                      const auto names = markers::suggested_marker_names(ids.size());
                       MarkerMap map;
                       for (std::size_t k = 0; k < ids.size(); ++k) map.markers.push_back({names[k], ids[k]});
                       write_marker_map(map, o->output);

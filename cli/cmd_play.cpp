@@ -4,14 +4,15 @@
 #include <memory>
 
 #include "cli/command.h"
-#include "cli/playback.h"
+#include "cli/clip_options.h"
+#include "pipeline/playback.h"
 #include "core/error.h"
 
 namespace boneless::cli {
 namespace {
 
 struct PlayOptions {
-  PlaybackRequest request;
+  pipeline::PlaybackRequest request;
   std::string size = "1280x720";
   bool no_vsync = false;
   std::string fps = "auto";
@@ -23,7 +24,7 @@ struct PlayOptions {
 // fraction of its rate (60 Hz -> 30 fps) instead of dropping every other frame.
 constexpr double kAutoDisplayFps = 30.0;
 
-void parse_fps(const std::string& text, PlaybackRequest& r) {
+void parse_fps(const std::string& text, pipeline::PlaybackRequest& r) {
   r.fps = 0;
   r.max_fps = 0;
   if (text == "auto") {
@@ -62,15 +63,15 @@ Registration reg{{"play", "Play a clip on a rig in a window (real time)", [](CLI
                     return std::function<int()>([o] {
                       if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
                         throw InputError("play", "", "no display (DISPLAY is not set); use `boneless render` to write a video");
-                      parse_size(o->size, o->request.width, o->request.height);
+                      pipeline::parse_size(o->size, o->request.width, o->request.height);
                       parse_fps(o->fps, o->request);
                       o->request.vsync = !o->no_vsync;
                       o->request.present = o->present == "shm"         ? runtime::WindowPresent::kShm
                                            : o->present == "swapchain" ? runtime::WindowPresent::kSwapchain
                                                                        : runtime::WindowPresent::kAuto;
                       o->request.target = runtime::RenderTarget::kWindow;
-                      auto source = make_clip_source(o->request);
-                      run_playback(o->request, *source);
+                      auto source = pipeline::make_clip_source(o->request);
+                      pipeline::run_playback(o->request, *source);
                       return kExitOk;
                     });
                   }}};

@@ -3,7 +3,8 @@
 #include <memory>
 
 #include "cli/command.h"
-#include "cli/playback.h"
+#include "cli/clip_options.h"
+#include "pipeline/playback.h"
 #include "cli/progress.h"
 #include "core/error.h"
 #include "runtime/frame_output.h"
@@ -12,7 +13,7 @@ namespace boneless::cli {
 namespace {
 
 struct RenderOptions {
-  PlaybackRequest request;
+  pipeline::PlaybackRequest request;
   std::string output;
   std::string size = "1280x720";
   bool no_caption = false;
@@ -28,21 +29,21 @@ Registration reg{{"render", "Render a clip on a rig headless, to MP4 or a PNG se
                     sub.add_flag("--no-caption", o->no_caption, "no frame number and time over the frames");
                     sub.add_option("--stats", o->request.stats_json, "write per-frame statistics (JSON)");
                     return std::function<int()>([o] {
-                      PlaybackRequest& r = o->request;
-                      parse_size(o->size, r.width, r.height);
+                      pipeline::PlaybackRequest& r = o->request;
+                      pipeline::parse_size(o->size, r.width, r.height);
                       using Overlay = runtime::PlayerOptions::Overlay;
                       r.overlay = o->no_caption ? Overlay::kNone : Overlay::kCaption;
                       if (r.fps < 0) throw InputError("--fps", "", "must be positive");
                       r.target = runtime::RenderTarget::kOffscreen;
                       r.real_time = false;
-                      auto source = make_clip_source(r);
+                      auto source = pipeline::make_clip_source(r);
                       // Opened before the first frame so a bad name fails before any work.
                       auto output = runtime::open_frame_output(o->output, r.width, r.height, source->frame_rate());
                       ProgressBar bar("render");
                       std::size_t written = 0;
                       r.on_frame = [&](std::size_t, const runtime::RgbaImage& pixels) { output->write(written++, pixels); };
                       r.on_progress = [&](std::size_t done, std::size_t total) { bar.update(double(done) / double(total)); };
-                      run_playback(r, *source);
+                      pipeline::run_playback(r, *source);
                       output->close();
                       bar.done();
                       std::fprintf(stderr, "wrote %zu frames to %s\n", written, o->output.c_str());

@@ -17,20 +17,6 @@
 
 namespace boneless::mocap {
 
-std::optional<SignedAxis> parse_axis(std::string_view s) {
-  int sign = 1;
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
-    sign = s[0] == '-' ? -1 : 1;
-    s.remove_prefix(1);
-  }
-  if (s.size() != 1) return std::nullopt;
-  const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(s[0])));
-  if (c < 'x' || c > 'z') return std::nullopt;
-  return SignedAxis{c - 'x', sign};
-}
-
-std::string to_string(SignedAxis a) { return std::string(a.sign < 0 ? "-" : "+") + static_cast<char>('X' + a.axis); }
-
 std::optional<double> meters_per_unit(std::string_view units) {
   std::string u;
   for (char c : units)
@@ -192,7 +178,7 @@ void GapFiller::read(std::int64_t frame, MarkerFrame& out, std::vector<std::uint
   }
 }
 
-Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerBinding> bindings, RetargetOptions options)
+Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerAnchor> bindings, RetargetOptions options)
     : gaps_(stream, options.max_gap), bindings_(std::move(bindings)) {
   const auto& labels = stream.labels();
   for (const auto& b : bindings_) {
@@ -297,10 +283,10 @@ void Retargeter::read(std::int64_t frame, RetargetFrame& out) {
   }
 }
 
-std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerBinding> bindings,
+std::vector<MarkerAnchor> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerAnchor> bindings,
                                         const RetargetOptions& options, double max_offset_fraction) {
-  std::vector<MarkerBinding> joints;
-  for (const MarkerBinding& b : bindings)
+  std::vector<MarkerAnchor> joints;
+  for (const MarkerAnchor& b : bindings)
     if (stream.has_joint(b.label)) joints.push_back(b);
   if (joints.size() < 3) return bindings;
   Similarity to_model;
@@ -314,7 +300,7 @@ std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<Mar
   const Similarity to_file = to_model.inverse();
   const Vec3d up = options.model_up.vector();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const MarkerBinding& b : bindings) {
+  for (const MarkerAnchor& b : bindings) {
     const double h = b.rest.cast<double>().dot(up);
     lo = std::min(lo, h);
     hi = std::max(hi, h);
@@ -322,7 +308,7 @@ std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<Mar
   const double max_offset = max_offset_fraction * (hi - lo);
   const MarkerFrame f = stream.read(frame);
   const auto& labels = stream.labels();
-  for (MarkerBinding& b : bindings) {
+  for (MarkerAnchor& b : bindings) {
     if (!stream.has_joint(b.label)) continue;
     const auto at = std::size_t(std::find(labels.begin(), labels.end(), b.label) - labels.begin());
     if ((to_model.apply(f.positions[at].cast<double>()) - b.rest.cast<double>()).norm() > max_offset) continue;

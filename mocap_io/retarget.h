@@ -18,26 +18,11 @@
 #include <string_view>
 #include <vector>
 
+#include "core/axis.h"
 #include "core/types.h"
 #include "mocap_io/marker_stream.h"
 
 namespace boneless::mocap {
-
-// A signed coordinate axis (axis 0 x, 1 y, 2 z; sign +1 or -1).
-struct SignedAxis {
-  int axis = 1;
-  int sign = 1;
-  Vec3d vector() const {
-    Vec3d v = Vec3d::Zero();
-    v[axis] = sign;
-    return v;
-  }
-  bool operator==(const SignedAxis&) const = default;
-};
-
-// Parses "x", "+y", "-z" (case-insensitive); nullopt otherwise.
-std::optional<SignedAxis> parse_axis(std::string_view s);
-std::string to_string(SignedAxis a);
 
 // Metres per file unit for "mm", "cm", "dm", "m", "in", "ft" (case-insensitive, blanks and
 // NULs ignored, "mete"/"meter(s)"/"metre(s)" as m); nullopt for anything else (including "").
@@ -85,8 +70,11 @@ class GapFiller {
   std::deque<std::pair<std::int64_t, MarkerFrame>> cache_;
 };
 
-// A mocap marker bound to a rest-pose vertex position of the model.
-struct MarkerBinding {
+// A stream label anchored at a rest-pose point in model space: what the retargeter fits the clip
+// onto. It is not the rig's MarkerBinding (core/marker_binding.h, a name and a file vertex): the
+// caller resolves that binding's vertex to its rest position, and bind_to_skin may re-anchor a
+// BVH joint's label onto a synthesised skin point ("<joint>@skin") the rig never names.
+struct MarkerAnchor {
   std::string label;  // marker label in the stream
   Vec3f rest;         // bound vertex in model space, rest pose
 };
@@ -119,7 +107,7 @@ class Retargeter {
  public:
   // Throws InputError (naming the label) when a binding's label is not in the stream, or when
   // unit_scale is not positive.
-  Retargeter(MarkerStream& stream, std::vector<MarkerBinding> bindings, RetargetOptions options = {});
+  Retargeter(MarkerStream& stream, std::vector<MarkerAnchor> bindings, RetargetOptions options = {});
 
   std::int64_t frame_count() const { return gaps_.stream().frame_count(); }
   // The whole file -> model transform.
@@ -134,7 +122,7 @@ class Retargeter {
 
  private:
   GapFiller gaps_;
-  std::vector<MarkerBinding> bindings_;
+  std::vector<MarkerAnchor> bindings_;
   std::vector<std::size_t> marker_of_;
   Similarity transform_;
   SignedAxis up_;
@@ -158,7 +146,7 @@ class BvhMarkerStream;
 // missed, e.g. a T-posed arm on an A-posed mesh) stays on the joint: the joint's rotation would
 // swing so long an offset around. Bindings that are not joints, or a clip no frame of which can
 // be aligned, stay as they are too.
-std::vector<MarkerBinding> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerBinding> bindings,
+std::vector<MarkerAnchor> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerAnchor> bindings,
                                         const RetargetOptions& options, double max_offset_fraction = 0.05);
 
 }  // namespace boneless::mocap

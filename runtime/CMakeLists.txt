@@ -7,22 +7,22 @@ find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)
 
 add_library(boneless_runtime STATIC
   camera.cpp
-  contact_shadow.cpp
+  internal/contact_shadow.cpp
   face_culling.cpp
   frame_output.cpp
   frame_stats.cpp
   image.cpp
   normals.cpp
   offscreen_renderer.cpp
-  overlay_text.cpp
+  internal/overlay_text.cpp
   player.cpp
   point_cache.cpp
   renderer.cpp
-  renderer_base.cpp
+  internal/renderer_base.cpp
   synthetic_source.cpp
   texture.cpp
   video_writer.cpp
-  vk_context.cpp
+  internal/vk_context.cpp
   window_renderer.cpp)
 add_library(boneless::runtime ALIAS boneless_runtime)
 target_include_directories(boneless_runtime PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,7 +3,7 @@
 // options.readback, else only after capture_next_frame()).
 #include <cstring>
 
-#include "runtime/renderer_base.h"
+#include "runtime/internal/renderer_base.h"
 
 namespace boneless::runtime {
 namespace {

@@ -1,5 +1,5 @@
 // A procedural FrameSource for tests, benchmarks and smoke runs: a mesh (e.g. a capsule from
-// core/shapes.h) bending and twisting like a waving arm, with markers riding on chosen vertices.
+// assets/shapes.h) bending and twisting like a waving arm, with markers riding on chosen vertices.
 #pragma once
 
 #include "core/mesh.h"

@@ -1,4 +1,4 @@
-// The base-colour texture of a mesh (read by core/mesh_io.h or loaded from a rig), as the RGBA8
+// The base-colour texture of a mesh (read by meshio/mesh_io.h or loaded from a rig), as the RGBA8
 // image Renderer::set_mesh takes.
 #pragma once
 

@@ -16,7 +16,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "runtime/renderer_base.h"
+#include "runtime/internal/renderer_base.h"
 
 // X11 last: its macros (Success, None, Status ...) clash with Eigen's names.
 #include <X11/Xlib.h>

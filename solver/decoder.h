@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/gauss_newton.h"
+#include "solver/internal/gauss_newton.h"
 #include "solver/rig.h"
 
 namespace boneless {

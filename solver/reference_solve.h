@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-#include "solver/gauss_newton.h"
+#include "solver/internal/gauss_newton.h"
 #include "solver/rig.h"
 
 namespace boneless::solver {

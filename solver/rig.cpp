@@ -51,6 +51,13 @@ void order_welded_spatially(Rig& rig) {
 
 }  // namespace
 
+std::vector<std::uint32_t> Rig::marker_vertices() const {
+  std::vector<std::uint32_t> out;
+  out.reserve(markers.size());
+  for (const MarkerBinding& m : markers) out.push_back(m.file_vertex);
+  return out;
+}
+
 void Rig::derive() {
   const std::size_t nf = mesh.vertex_count();
   std::uint32_t count = 0;
@@ -88,16 +95,15 @@ Rig bake_rig(const Mesh& mesh, std::span<const MarkerBinding> markers, const Bak
   std::vector<std::uint32_t> welded_markers;
   for (const MarkerBinding& m : markers) {
     if (m.name.empty()) throw InputError(file, "", "a marker has an empty name");
-    if (m.vertex >= mesh.vertex_count())
-      throw InputError(file, "", "marker '" + m.name + "' uses vertex " + std::to_string(m.vertex) +
+    if (m.file_vertex >= mesh.vertex_count())
+      throw InputError(file, "", "marker '" + m.name + "' uses vertex " + std::to_string(m.file_vertex) +
                                      " but the mesh has " + std::to_string(mesh.vertex_count()) + " vertices");
     if (!names.insert(m.name).second) throw InputError(file, "", "marker name '" + m.name + "' appears twice");
-    const std::uint32_t w = rig.file_to_welded[m.vertex];
+    const std::uint32_t w = rig.file_to_welded[m.file_vertex];
     if (!owner[w].empty())
       throw InputError(file, "", "markers '" + owner[w] + "' and '" + m.name + "' sit on the same vertex");
     owner[w] = m.name;
-    rig.marker_names.push_back(m.name);
-    rig.marker_file_vertices.push_back(m.vertex);
+    rig.markers.push_back(m);
     welded_markers.push_back(w);
   }
   rig.hierarchy = build_hierarchy(rig.welded_positions, rig.welded_triangles, welded_markers, options);

@@ -26,8 +26,8 @@ constexpr std::uint32_t tag(const char (&s)[5]) {
          std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
 }
 constexpr std::uint32_t kTagMesh = tag("MESH"), kTagWeld = tag("WELD"), kTagMark = tag("MARK"),
-                        kTagHier = tag("HIER"), kTagImage = tag("IMAG");
-constexpr std::uint32_t kSectionTags[5] = {kTagMesh, kTagWeld, kTagMark, kTagHier, kTagImage};
+                        kTagHier = tag("HIER"), kTagImage = tag("IMAG"), kTagAlign = tag("ALGN");
+constexpr std::uint32_t kSectionTags[6] = {kTagMesh, kTagWeld, kTagMark, kTagHier, kTagImage, kTagAlign};
 
 class Writer {
  public:
@@ -176,9 +176,20 @@ std::string section_markers(const Rig& rig) {
   Writer w;
   w.put<std::uint32_t>(static_cast<std::uint32_t>(rig.marker_count()));
   for (std::size_t k = 0; k < rig.marker_count(); ++k) {
-    w.put_string(rig.marker_names[k]);
-    w.put<std::uint32_t>(rig.marker_file_vertices[k]);
+    w.put_string(rig.markers[k].name);
+    w.put<std::uint32_t>(rig.markers[k].file_vertex);
   }
+  return std::move(w.bytes());
+}
+
+// ALGN: u8 has-up, i8 axis, i8 sign; u8 has-frame, i64 frame.
+std::string section_align(const Rig& rig) {
+  Writer w;
+  w.put<std::uint8_t>(rig.mesh_up.has_value());
+  w.put<std::int8_t>(std::int8_t(rig.mesh_up ? rig.mesh_up->axis : 0));
+  w.put<std::int8_t>(std::int8_t(rig.mesh_up ? rig.mesh_up->sign : 0));
+  w.put<std::uint8_t>(rig.align_frame.has_value());
+  w.put<std::int64_t>(rig.align_frame.value_or(0));
   return std::move(w.bytes());
 }
 
@@ -279,8 +290,28 @@ void read_marker_section(Reader& r, Rig& rig) {
     if (name.empty() || !names.insert(name).second) r.fail("empty or repeated marker name");
     if (v >= rig.mesh.vertex_count()) r.fail("marker vertex out of range");
     if (!welded.insert(rig.file_to_welded[v]).second) r.fail("two markers on one vertex");
-    rig.marker_names.push_back(std::move(name));
-    rig.marker_file_vertices.push_back(v);
+    rig.markers.push_back({std::move(name), v});
+  }
+}
+
+void read_align_section(Reader& r, Rig& rig) {
+  const auto has_up = r.get<std::uint8_t>("up flag");
+  const auto axis = r.get<std::int8_t>("up axis");
+  const auto sign = r.get<std::int8_t>("up sign");
+  const auto has_frame = r.get<std::uint8_t>("alignment flag");
+  const auto frame = r.get<std::int64_t>("alignment frame");
+  if (has_up > 1 || has_frame > 1) r.fail("bad alignment flags");
+  if (has_up) {
+    if (axis < 0 || axis > 2 || (sign != 1 && sign != -1)) r.fail("bad up axis");
+    rig.mesh_up = SignedAxis{axis, sign};
+  } else if (axis != 0 || sign != 0) {
+    r.fail("bad up axis");
+  }
+  if (has_frame) {
+    if (frame < 0) r.fail("negative alignment frame");
+    rig.align_frame = frame;
+  } else if (frame != 0) {
+    r.fail("bad alignment frame");
   }
 }
 
@@ -305,7 +336,7 @@ void read_hierarchy_section(Reader& r, Rig& rig) {
   read_set(r, h.opt);
   const std::uint32_t nb = r.get<std::uint32_t>("base count");
   r.get_array(h.base, nb, "base vertices");
-  for (std::uint32_t m : rig.marker_file_vertices) h.markers.push_back(rig.file_to_welded[m]);
+  for (const MarkerBinding& m : rig.markers) h.markers.push_back(rig.file_to_welded[m.file_vertex]);
 
   // Every vertex is placed exactly once, from vertices placed before it (decode order).
   const std::uint32_t n = h.vertex_count;
@@ -363,11 +394,12 @@ std::uint32_t crc32(std::string_view bytes) {
 }
 
 std::string serialize_rig(const Rig& rig) {
-  const std::array<std::pair<std::uint32_t, std::string>, 5> sections = {{{kTagMesh, section_mesh(rig)},
+  const std::array<std::pair<std::uint32_t, std::string>, 6> sections = {{{kTagMesh, section_mesh(rig)},
                                                                           {kTagWeld, section_weld(rig)},
                                                                           {kTagMark, section_markers(rig)},
                                                                           {kTagHier, section_hierarchy(rig)},
-                                                                          {kTagImage, section_image(rig)}}};
+                                                                          {kTagImage, section_image(rig)},
+                                                                          {kTagAlign, section_align(rig)}}};
   std::uint64_t total = kHeaderSize;
   for (const auto& s : sections) total += 16 + s.second.size();
   Writer w;
@@ -400,14 +432,15 @@ Rig parse_rig(std::string_view bytes, const std::string& file) {
   std::uint32_t reserved;
   std::memcpy(&reserved, bytes.data() + 28, 4);
   if (reserved != 0) throw InputError(file, at_byte(28), "reserved header field is not zero");
-  if (version != kRigFileVersion && version != 1)
+  if (version < 1 || version > kRigFileVersion)
     throw InputError(file, at_byte(8), "unsupported rig version " + std::to_string(version) + " (this build reads 1 to " +
                                            std::to_string(kRigFileVersion) + "; re-bake the rig)");
   if (total != bytes.size())
     throw InputError(file, at_byte(16), "file is " + std::to_string(bytes.size()) + " bytes but its header says " +
                                             std::to_string(total) + " (truncated or padded)");
-  // Version 1 has no IMAG section (no embedded texture).
-  const std::uint32_t sections = version == 1 ? 4 : 5;
+  // Version 1 has no IMAG section (no embedded texture), version 2 no ALGN (no stored up axis or
+  // alignment frame: playback then uses its defaults, as before).
+  const std::uint32_t sections = version == 1 ? 4 : version == 2 ? 5 : 6;
   if (count != sections)
     throw InputError(file, at_byte(12), "expected " + std::to_string(sections) + " sections, header says " +
                                             std::to_string(count));
@@ -434,6 +467,7 @@ Rig parse_rig(std::string_view bytes, const std::string& file) {
       case 2: read_marker_section(r, rig); break;
       case 3: read_hierarchy_section(r, rig); break;
       case 4: read_image_section(r, rig); break;
+      case 5: read_align_section(r, rig); break;
     }
     if (!r.done()) r.fail("section has trailing bytes");
     pos += 16 + size;

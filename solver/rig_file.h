@@ -5,10 +5,12 @@
 //
 // Layout: header (32 bytes) = magic "BNLSRIG\0", u32 version, u32 section count, u64 file size,
 // u32 header CRC (of the first 24 bytes), u32 zero; then sections, each u32 tag, u32 CRC of the
-// payload, u64 payload size, payload. Tags: MESH, WELD, MARK, HIER, IMAG, in that order.
+// payload, u64 payload size, payload. Tags: MESH, WELD, MARK, HIER, IMAG, ALGN, in that order.
 // IMAG (version 2) = u32 byte count + the mesh's embedded base-colour image exactly as the source
 // file stored it (PNG/JPEG; count 0 when none), so a rig from a GLB plays textured without the
-// GLB. Version 1 files (no IMAG) still load, without an embedded image.
+// GLB. ALGN (version 3) = u8 has-up, i8 axis, i8 sign, u8 has-frame, i64 frame: the mesh's up axis
+// and the clip frame the marker map was fitted on (Rig::mesh_up, Rig::align_frame). Version 1
+// (no IMAG) and 2 (no ALGN) files still load, without those.
 #pragma once
 
 #include <filesystem>
@@ -19,7 +21,7 @@
 
 namespace boneless::solver {
 
-constexpr std::uint32_t kRigFileVersion = 2;  // the version written; 1 and 2 are read
+constexpr std::uint32_t kRigFileVersion = 3;  // the version written; 1 to 3 are read
 
 // The file's bytes (deterministic: the same rig gives the same bytes).
 std::string serialize_rig(const Rig& rig);

@@ -17,10 +17,7 @@ function(boneless_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-foreach(module core mocap_io solver runtime prep)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET boneless_${module})
-    add_subdirectory(${module})
-  endif()
+# tests/ mirrors the source tree: one folder per source folder.
+foreach(folder layout core meshio assets mocap_io solver runtime offline eval pipeline cli)
+  add_subdirectory(${folder})
 endforeach()
-# cli tests drive the built `boneless` executable (its path comes in as BONELESS_EXE).
-add_subdirectory(cli)

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "core/mesh.h"
-#include "core/shapes.h"
+#include "assets/shapes.h"
 
 namespace boneless {
 namespace {

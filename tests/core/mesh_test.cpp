@@ -4,7 +4,7 @@
 
 #include "core/error.h"
 #include "core/halfedge.h"
-#include "core/shapes.h"
+#include "assets/shapes.h"
 
 namespace boneless {
 namespace {

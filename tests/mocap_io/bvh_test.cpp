@@ -221,7 +221,7 @@ TEST(BvhStream, BindToSkinPutsWellMappedJointsOnTheirVertices) {
   BvhMarkerStream s(dir / "g.bvh");
   const MarkerFrame rest_pose = s.read(0);
   const std::vector<std::string> joints = {"Hips", "Spine", "Neck", "Left Up Leg"};
-  std::vector<MarkerBinding> bind;
+  std::vector<MarkerAnchor> bind;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const Vec3f off = j == 3 ? Vec3f(3, 0, 0) : Vec3f(0.1f, -0.05f * float(j), 0.05f);
     bind.push_back({joints[j], rest_pose.positions[j] + off});
@@ -230,7 +230,7 @@ TEST(BvhStream, BindToSkinPutsWellMappedJointsOnTheirVertices) {
   o.up_axis = SignedAxis{1, 1};
   o.unit_scale = 1.0;
   o.align_keep = 0.75;
-  const std::vector<MarkerBinding> skin = bind_to_skin(s, bind, o);
+  const std::vector<MarkerAnchor> skin = bind_to_skin(s, bind, o);
   ASSERT_EQ(skin.size(), 4u);
   for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(skin[j].label, joints[j] + "@skin");
   EXPECT_EQ(skin[3].label, "Left Up Leg");  // too far: stays on the joint

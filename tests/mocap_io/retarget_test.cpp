@@ -157,8 +157,8 @@ TEST(GapFill, ShortGapInterpolatedLongGapLeftInvalid) {
 }
 
 // Labels m0, m1, ... bound to the rest points themselves.
-std::pair<std::vector<std::string>, std::vector<MarkerBinding>> bind_on_rest(const std::vector<Vec3d>& rest) {
-  std::pair<std::vector<std::string>, std::vector<MarkerBinding>> out;
+std::pair<std::vector<std::string>, std::vector<MarkerAnchor>> bind_on_rest(const std::vector<Vec3d>& rest) {
+  std::pair<std::vector<std::string>, std::vector<MarkerAnchor>> out;
   for (std::size_t i = 0; i < rest.size(); ++i) {
     out.first.push_back("m" + std::to_string(i));
     out.second.push_back({out.first.back(), rest[i].cast<float>()});
@@ -238,7 +238,7 @@ TEST(Retargeter, TrimmedAlignmentIgnoresMarkersFarFromTheirVertex) {
   // closest 60 %, the 14 good markers land on their vertices.
   const auto rest = body_points(1);
   std::vector<std::string> labels;
-  std::vector<MarkerBinding> bind;
+  std::vector<MarkerAnchor> bind;
   for (std::size_t i = 0; i < rest.size(); ++i) {
     labels.push_back("m" + std::to_string(i));
     Vec3d off = Vec3d::Zero();

@@ -1,13 +1,13 @@
 # Runtime tests. Vulkan tests run on whatever device exists (lavapipe in CI) and skip with the
 # reason when there is none. ASan: lavapipe "leaks" ~112 bytes at vkDestroyInstance once the
 # driver is unloaded (a false positive, see ENVIRONMENT.md), hence detect_leaks=0 on them.
-boneless_test(NAME runtime_renderer_test SOURCES renderer_test.cpp LIBS boneless::runtime boneless::core)
-boneless_test(NAME runtime_output_test SOURCES output_test.cpp LIBS boneless::runtime boneless::core)
-boneless_test(NAME runtime_player_test SOURCES player_test.cpp LIBS boneless::runtime boneless::core nlohmann_json::nlohmann_json)
+boneless_test(NAME runtime_renderer_test SOURCES renderer_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets)
+boneless_test(NAME runtime_output_test SOURCES output_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets)
+boneless_test(NAME runtime_player_test SOURCES player_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets nlohmann_json::nlohmann_json)
 
 # The window path needs an X server: registered directly, wrapped in xvfb-run, label `window`.
 add_executable(runtime_window_test window_test.cpp)
-target_link_libraries(runtime_window_test PRIVATE boneless::runtime boneless::core GTest::gtest GTest::gtest_main)
+target_link_libraries(runtime_window_test PRIVATE boneless::runtime boneless::meshio boneless::assets GTest::gtest GTest::gtest_main)
 target_include_directories(runtime_window_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 find_program(BONELESS_XVFB_RUN xvfb-run)
 if(BONELESS_XVFB_RUN)
@@ -17,6 +17,6 @@ if(BONELESS_XVFB_RUN)
   set_tests_properties(runtime_window_test PROPERTIES LABELS window TIMEOUT 120
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
-boneless_test(NAME runtime_no_device_test SOURCES no_device_test.cpp LIBS boneless::runtime)
-boneless_test(NAME runtime_texture_test SOURCES texture_test.cpp LIBS boneless::runtime boneless::core)
-boneless_test(NAME runtime_texture_real_test SOURCES texture_real_test.cpp LIBS boneless::runtime boneless::core LABELS real)
+boneless_test(NAME runtime_no_device_test SOURCES no_device_test.cpp LIBS boneless::runtime boneless::assets)
+boneless_test(NAME runtime_texture_test SOURCES texture_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets)
+boneless_test(NAME runtime_texture_real_test SOURCES texture_real_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets LABELS real)

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "runtime/player.h"
 #include "runtime/synthetic_source.h"
 #include "vulkan_env.h"

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "core/mesh.h"
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "runtime/face_culling.h"
 #include "runtime/renderer.h"
 #include "vulkan_env.h"

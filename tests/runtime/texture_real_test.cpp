@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/gltf_io.h"
+#include "meshio/gltf_io.h"
 #include "runtime/camera.h"
 #include "runtime/texture.h"
 #include "support/test_data.h"

@@ -6,7 +6,7 @@
 #include <cstdlib>
 
 #include "core/mesh.h"
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "runtime/player.h"
 #include "runtime/synthetic_source.h"
 #include "vulkan_env.h"

@@ -32,7 +32,7 @@ double rigid_error(const std::shared_ptr<const Rig>& rig, int trials, unsigned t
   for (int t = 0; t < trials; ++t) {
     const Eigen::Isometry3d m = test::random_rigid(rng, rig->diagonal);
     std::vector<Vec3f> targets;
-    for (std::uint32_t v : rig->marker_file_vertices) targets.push_back((m * rig->mesh.positions[v].cast<double>()).cast<float>());
+    for (std::uint32_t v : rig->marker_vertices()) targets.push_back((m * rig->mesh.positions[v].cast<double>()).cast<float>());
     const FrameReport& r = dec.decode(targets);
     EXPECT_FALSE(r.fell_back) << r.reason;
     const auto out = dec.positions();
@@ -94,7 +94,7 @@ TEST(Decoder, WalkCycleHasSmallEnergyAndNoFolds) {
     EXPECT_LE(r.energy_opt, r.energy_opt_initial);
     EXPECT_EQ(test::count_folds(scene.mesh.positions, dec.positions(), scene.mesh.triangles), 0u) << "frame " << f;
     for (std::size_t k = 0; k < targets.size(); ++k)
-      EXPECT_EQ(dec.positions()[scene.markers[k].vertex], targets[k]) << "markers sit on their targets";
+      EXPECT_EQ(dec.positions()[scene.markers[k].file_vertex], targets[k]) << "markers sit on their targets";
   }
 }
 
@@ -120,7 +120,7 @@ TEST(Decoder, InvalidAndNonFiniteMarkersAreSolvedFree) {
   // A free marker lands near where its joint carries it (within a tenth of the diagonal).
   const auto truth = scene.targets(0.4);
   for (std::size_t k : {0u, 1u, 2u, 5u}) {
-    const double err = (dec.positions()[scene.markers[k].vertex] - truth[k]).norm() / rig->diagonal;
+    const double err = (dec.positions()[scene.markers[k].file_vertex] - truth[k]).norm() / rig->diagonal;
     EXPECT_LT(err, 0.1) << scene.markers[k].name;
   }
   EXPECT_LT(r.energy, 10.0 * g_full + 1e-4);
@@ -150,7 +150,7 @@ TEST(Decoder, FailuresKeepTheLastGoodPose) {
 TEST(Decoder, BeatsTheLaplacianBaselineOnALargeRotation) {
   const auto scene = test::make_humanoid_scene(5000);
   std::vector<std::uint32_t> ids;
-  for (const auto& m : scene.markers) ids.push_back(m.vertex);
+  for (const auto& m : scene.markers) ids.push_back(m.file_vertex);
   const auto rig = bake(scene.mesh, scene.markers);
   const auto targets = test::rotate_limb(scene.mesh, ids, 0.45);
   DecoderSettings s;

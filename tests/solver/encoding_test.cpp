@@ -1,6 +1,6 @@
 // Mean-value encoding: exact on its own ring, invariant under rigid motion, analytic Jacobian
 // equal to finite differences, for interior and boundary rings.
-#include "solver/encoding.h"
+#include "solver/internal/encoding.h"
 
 #include <gtest/gtest.h>
 

@@ -4,11 +4,11 @@
 // factor was 3.3 before held markers' terms were in G and 24 since, 2026-12-14: the sweeps with
 // the markers attached trade G for error against ground truth; see BENCHMARKS.md). Only G <= 1e-3
 // and "the reference is no worse" are asserted.
-#include "solver/gauss_newton.h"
+#include "solver/internal/gauss_newton.h"
 
 #include <gtest/gtest.h>
 
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "solver/decoder.h"
 #include "solver/humanoid_scene.h"
 #include "solver/reference_solve.h"

@@ -1,19 +1,19 @@
 // Test and benchmark scene: the generated humanoid with its 40 landmark markers, each riding
-// on its landmark's joint, and marker targets from the procedural walk cycle (core/humanoid.h).
+// on its landmark's joint, and marker targets from the procedural walk cycle (assets/humanoid.h).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "core/humanoid.h"
-#include "core/shapes.h"
+#include "assets/humanoid.h"
+#include "assets/shapes.h"
 #include "solver/rig.h"
 
 namespace boneless::test {
 
 struct HumanoidScene {
   Mesh mesh;
-  std::vector<solver::MarkerBinding> markers;
+  std::vector<MarkerBinding> markers;
   std::vector<int> joints;  // joint carrying each marker
 
   // Marker targets at time t of the walk: each marker vertex moved by its joint's transform.
@@ -23,7 +23,7 @@ struct HumanoidScene {
     std::vector<Vec3f> out;
     for (std::size_t k = 0; k < markers.size(); ++k) {
       const int j = joints[k];
-      out.push_back(pose[j] * (mesh.positions[markers[k].vertex] - rest[j].rest));
+      out.push_back(pose[j] * (mesh.positions[markers[k].file_vertex] - rest[j].rest));
     }
     return out;
   }

@@ -8,7 +8,7 @@
 //   ours. The folds are G's own: see LargeEditCamelFoldsNoMoreThanTheConvergedEnergy.
 #include <gtest/gtest.h>
 
-#include "core/mesh_io.h"
+#include "meshio/mesh_io.h"
 #include "solver/decoder.h"
 #include "solver/laplacian_baseline.h"
 #include "solver/reference_solve.h"
@@ -33,7 +33,7 @@ void check_rigid(const std::string& rel) {
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::Isometry3d m = test::random_rigid(rng, rig->diagonal);
     std::vector<Vec3f> targets;
-    for (std::uint32_t v : rig->marker_file_vertices) targets.push_back((m * mesh.positions[v].cast<double>()).cast<float>());
+    for (std::uint32_t v : rig->marker_vertices()) targets.push_back((m * mesh.positions[v].cast<double>()).cast<float>());
     ASSERT_FALSE(dec.decode(targets).fell_back);
     double worst = 0.0;
     for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
@@ -47,7 +47,7 @@ void check_rigid(const std::string& rel) {
 void check_large_edit(const std::string& rel, double pivot, double max_fold_fraction, double laplacian_ratio) {
   Mesh mesh;
   const auto rig = bake_file(rel, 16, mesh);
-  const auto targets = test::rotate_limb(mesh, rig->marker_file_vertices, pivot);
+  const auto targets = test::rotate_limb(mesh, rig->marker_vertices(), pivot);
   DecoderSettings s;
   s.full_energy = true;
   Decoder dec(rig, s);
@@ -90,7 +90,7 @@ TEST(RealMesh, LargeEditCamelFoldsNoMoreThanTheConvergedEnergy) {
   BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
   Mesh mesh;
   const auto rig = bake_file("meshes/cgal/camel.off", 16, mesh);
-  const auto targets = test::rotate_limb(mesh, rig->marker_file_vertices, 0.4);
+  const auto targets = test::rotate_limb(mesh, rig->marker_vertices(), 0.4);
   DecoderSettings s;
   s.full_energy = true;
   s.threads = 2;

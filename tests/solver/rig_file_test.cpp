@@ -85,7 +85,7 @@ TEST(RigFile, RoundTripDecodesBitIdentically) {
   auto loaded = std::make_shared<Rig>(load_rig(path));
   std::filesystem::remove(path);
   EXPECT_EQ(loaded->hierarchy, baked->hierarchy);
-  EXPECT_EQ(loaded->marker_names, baked->marker_names);
+  EXPECT_EQ(loaded->markers, baked->markers);
   EXPECT_EQ(serialize_rig(*loaded), serialize_rig(*baked));
   Decoder a(baked), b(loaded);
   for (double t : {0.0, 0.25, 0.5}) {
@@ -111,7 +111,7 @@ TEST(RigFile, KeepsWeldMapUvsAndVertexOrder) {
 
   Decoder dec(std::make_shared<Rig>(rig));
   std::vector<Vec3f> targets;
-  for (std::uint32_t v : rig.marker_file_vertices) targets.push_back(rig.mesh.positions[v] + Vec3f(0.1f, 0, 0));
+  for (std::uint32_t v : rig.marker_vertices()) targets.push_back(rig.mesh.positions[v] + Vec3f(0.1f, 0, 0));
   dec.decode(targets);
   EXPECT_EQ(dec.positions().size(), m.vertex_count());
   EXPECT_EQ(dec.positions()[dup], dec.positions()[rig.welded_to_file[rig.file_to_welded[dup]]]);

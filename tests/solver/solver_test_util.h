@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/mesh.h"
-#include "core/shapes.h"
+#include "assets/shapes.h"
 #include "solver/rig.h"
 
 namespace boneless::test {
@@ -34,8 +34,8 @@ inline std::vector<std::uint32_t> farthest_points(const Mesh& mesh, std::size_t 
   return out;
 }
 
-inline std::vector<solver::MarkerBinding> bindings(const std::vector<std::uint32_t>& vertices) {
-  std::vector<solver::MarkerBinding> out;
+inline std::vector<MarkerBinding> bindings(const std::vector<std::uint32_t>& vertices) {
+  std::vector<MarkerBinding> out;
   for (std::size_t k = 0; k < vertices.size(); ++k) out.push_back({"M" + std::to_string(k), vertices[k]});
   return out;
 }

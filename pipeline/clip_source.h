@@ -1,0 +1,100 @@
+// The glue the player needs and no module may hold (DESIGN.md: solver, mocap_io and runtime
+// never see each other): a runtime::FrameSource that reads a mocap clip, retargets it into the
+// rig's model space and decodes every frame with the solver.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mocap_io/marker_stream.h"
+#include "mocap_io/retarget.h"
+#include "runtime/frame_source.h"
+#include "solver/decoder.h"
+#include "solver/rig.h"
+
+namespace boneless::pipeline {
+
+struct ClipSourceOptions {
+  mocap::RetargetOptions retarget;
+  solver::DecoderSettings decoder;
+  // The alignment frame the rig stores (the frame its marker map was fitted on), used when
+  // retarget.align_frame is not given and the frame lies inside this clip.
+  std::optional<std::int64_t> stored_align_frame;
+  std::int64_t first_frame = 0;  // range of the clip to play, end exclusive (clamped)
+  std::int64_t end_frame = -1;   // -1: to the end
+  double output_fps = 0;         // > 0: resample the clip to this rate (nearest frame)
+  // output_fps 0 and this > 0: a clip faster than this plays at its rate divided by the
+  // smallest integer that brings it to this or below (60 Hz -> 30, 100 Hz -> 25), i.e. every
+  // k-th clip frame, evenly spaced in time.
+  double max_output_fps = 0;
+  // Turn the output so the clip's up (its gravity, carried into model space by the retargeter)
+  // is +y, the renderer's up, when it is another axis: a z-up character (CesiumMan) then stands
+  // on the ground instead of lying beside it. Off for exports, which keep model space.
+  bool upright = true;
+};
+
+// Per frame, what the decoder said (for --stats and the exit summary).
+struct DecodeRecord {
+  double energy_opt = 0;
+  int iterations = 0;
+  std::uint32_t markers_free = 0;
+  bool fell_back = false;
+};
+
+// Parses "A:B" (0-based, B exclusive; either side may be empty) into the options' range.
+// Throws InputError naming `--frames` for anything else.
+void parse_frame_range(const std::string& text, ClipSourceOptions& options);
+
+class ClipSource : public runtime::FrameSource {
+ public:
+  // Opens the clip and binds each rig marker to the stream label of the same name (exact,
+  // else the part after a "Subject:" prefix, else case-insensitive). Rig markers the clip
+  // lacks are solved as free vertices every frame (listed in warnings()). Throws InputError
+  // when no marker matches, or the clip is unreadable.
+  ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesystem::path& clip, ClipSourceOptions options);
+
+  std::size_t frame_count() const override { return count_; }
+  double frame_rate() const override { return output_rate_; }
+  // Clip frame shown as output frame `index`.
+  std::int64_t clip_frame(std::size_t index) const;
+  void produce(std::size_t index, runtime::SourceFrame& out) override;
+  BoundingBox bounds() const override { return bounds_; }
+  std::string frame_label(std::size_t index) const override;
+  // Height of the floor in the output frame (+y up): the lowest the markers go, less how far the
+  // lowest marker sits above the mesh's lowest point at rest.
+  float ground_height() const { return ground_; }
+  // Output frame <- model space: identity, or the quarter or half turn of ClipSourceOptions::upright.
+  const Eigen::Matrix3f& output_rotation() const { return output_rotation_; }
+
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  const std::vector<DecodeRecord>& records() const { return records_; }
+  const solver::Rig& rig() const { return *rig_; }
+  std::size_t matched_markers() const { return matched_; }
+
+ private:
+  void retarget_frame(std::int64_t frame);
+
+  std::shared_ptr<const solver::Rig> rig_;
+  std::unique_ptr<mocap::MarkerStream> stream_;
+  std::unique_ptr<mocap::Retargeter> retargeter_;
+  solver::Decoder decoder_;
+  std::vector<int> binding_of_marker_;  // rig marker -> retargeter binding, or -1
+  std::int64_t first_ = 0, end_ = 0;
+  std::size_t count_ = 0;
+  double rate_ = 30.0, output_rate_ = 30.0;
+  std::size_t matched_ = 0;
+  BoundingBox bounds_;
+  float ground_ = 0.0f;
+  Eigen::Matrix3f output_rotation_ = Eigen::Matrix3f::Identity();
+  bool rotate_ = false;
+  std::vector<std::string> warnings_;
+  std::vector<DecodeRecord> records_;
+  mocap::RetargetFrame frame_;
+  std::vector<Vec3f> targets_;
+  std::vector<std::uint8_t> valid_;
+};
+
+}  // namespace boneless::pipeline

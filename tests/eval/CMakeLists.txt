@@ -1,0 +1,6 @@
+# Tests of boneless::eval: skinning ground truth, the accuracy harness, the fold count.
+boneless_test(NAME eval_gltf_skinning_test SOURCES gltf_skinning_test.cpp LIBS boneless::eval)
+boneless_test(NAME eval_gltf_skinning_real_test SOURCES gltf_skinning_real_test.cpp LIBS boneless::eval LABELS real)
+boneless_test(NAME eval_accuracy_test SOURCES accuracy_test.cpp LIBS boneless::eval boneless::assets nlohmann_json::nlohmann_json)
+boneless_test(NAME eval_accuracy_real_test SOURCES accuracy_real_test.cpp LIBS boneless::eval LABELS real)
+boneless_test(NAME eval_fold_count_test SOURCES fold_count_test.cpp LIBS boneless::eval boneless::assets)

@@ -1,0 +1,62 @@
+// Marker-map JSON: round trip, and every defect is a located InputError.
+#include "meshio/marker_map.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace boneless {
+namespace {
+
+TEST(MarkerMap, RoundTrip) {
+  MarkerMap m;
+  m.markers = {{"LFHD", 12}, {"RFHD", 7}, {"C7", 0}};
+  const MarkerMap back = parse_marker_map(marker_map_to_json(m), "m.json", 13);
+  EXPECT_EQ(back.markers, m.markers);
+  EXPECT_FALSE(back.mesh_up);
+  EXPECT_FALSE(back.align_frame);
+  // The mesh's up and the fitted frame travel with the map.
+  m.mesh_up = SignedAxis{2, 1};
+  m.align_frame = 75;
+  const std::string json = marker_map_to_json(m);
+  EXPECT_NE(json.find("\"mesh_up\": \"+Z\""), std::string::npos) << json;
+  const MarkerMap again = parse_marker_map(json, "m.json", 13);
+  EXPECT_EQ(again.markers, m.markers);
+  EXPECT_EQ(again.mesh_up, m.mesh_up);
+  EXPECT_EQ(again.align_frame, std::optional<std::int64_t>(75));
+}
+
+std::string error_of(const std::string& json, std::optional<std::size_t> n = 100) {
+  try {
+    parse_marker_map(json, "m.json", n);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "m.json");
+    return e.where() + " | " + e.reason();
+  }
+  return "";
+}
+
+TEST(MarkerMap, DefectsAreClearErrors) {
+  EXPECT_NE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 1}").find("byte"), std::string::npos);
+  EXPECT_NE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 100}]}").find("100 vertices"), std::string::npos);
+  EXPECT_NE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 1}, {\"name\": \"A\", \"vertex\": 2}]}").find("twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 1}, {\"name\": \"B\", \"vertex\": 1}]}").find("two markers"),
+            std::string::npos);
+  EXPECT_FALSE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": -1}]}").empty());
+  EXPECT_FALSE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 1.5}]}").empty());
+  EXPECT_FALSE(error_of("{\"markers\": [{\"name\": \"\", \"vertex\": 1}]}").empty());
+  EXPECT_FALSE(error_of("{\"markers\": {}}").empty());
+  EXPECT_FALSE(error_of("[]").empty());
+  EXPECT_FALSE(error_of("").empty());
+  EXPECT_EQ(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 150}]}", std::nullopt), "");
+  EXPECT_THROW(read_marker_map("/nonexistent/m.json"), InputError);
+  const std::string one = "{\"markers\": [{\"name\": \"A\", \"vertex\": 1}], ";
+  EXPECT_NE(error_of(one + "\"mesh_up\": \"up\"}").find("mesh_up"), std::string::npos);
+  EXPECT_NE(error_of(one + "\"mesh_up\": 2}").find("mesh_up"), std::string::npos);
+  EXPECT_NE(error_of(one + "\"align_frame\": -3}").find("align_frame"), std::string::npos);
+  EXPECT_NE(error_of(one + "\"align_frame\": \"75\"}").find("align_frame"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace boneless

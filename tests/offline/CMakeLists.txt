@@ -1,0 +1,4 @@
+# Tests of the offline stages, one folder each.
+add_subdirectory(preview)
+add_subdirectory(markers)
+add_subdirectory(crossparam)
