@@ -35,7 +35,7 @@ namespace boneless::pyramid {
 struct SolveOptions {
   int max_iterations = 100;
   // Converged when no vertex moved more than tolerance * (rest bounding-box diagonal) in a round.
-  double tolerance = 2e-5;
+  double tolerance = 1e-3;
   // The chapter's stretch term in the weights and the scale-free heights (pyramid_coordinates.h).
   // Both off by default: measured on the Sumner poses (BENCHMARKS.md, "Pyramid coordinates").
   bool stretch = false;

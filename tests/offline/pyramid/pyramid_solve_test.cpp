@@ -62,7 +62,7 @@ TEST(PyramidSolve, RigidMotionOfTheHandlesMovesTheMeshRigidly) {
   for (std::uint32_t h : handles) targets.push_back(r * capsule.positions[h] + t);
   for (const Vec3d& p : capsule.positions) truth.push_back(r * p + t);
   SolveReport report;
-  const std::vector<Vec3d> x = solver.solve(targets, {}, {.max_iterations = 200, .rotation_rounds = 20}, &report);
+  const std::vector<Vec3d> x = solver.solve(targets, {}, {.max_iterations = 200, .tolerance = 1e-6, .rotation_rounds = 20}, &report);
   // The linear solution keeps the rest offsets unrotated; the rotated-offset rounds turn them.
   // A 115-degree turn must come back to well under 1 % of the size.
   EXPECT_LT(test::rms_distance(x, truth), 2e-3 * solver.diagonal()) << report.iterations << " rounds";
