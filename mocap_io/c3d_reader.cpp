@@ -383,30 +383,6 @@ void C3dReader::resolve() {
   } else if (used > 0) {
     I.warnings.push_back("ANALOG:USED = " + std::to_string(used) + " but the header stores no analog data; ignoring analog");
   }
-  if (I.analog_channels > 0) {
-    const C3dParameter* arate = find("ANALOG", "RATE");
-    const double ar = arate ? arate->number(0) : 0.0;
-    if (plausible_rate(static_cast<float>(ar))) I.analog_rate = ar;
-    else I.analog_rate = I.rate * I.analog_samples_per_frame;
-    const C3dParameter* gs = find("ANALOG", "GEN_SCALE");
-    if (gs && !gs->numbers.empty() && std::isfinite(gs->number(0))) I.analog_gen_scale = gs->number(0);
-    const std::string fmt = upper_trim(first_string(find("ANALOG", "FORMAT")));
-    I.analog_unsigned = fmt == "UNSIGNED";
-    const auto labels = concat_strings(*this, "ANALOG", "LABELS");
-    const auto units = concat_strings(*this, "ANALOG", "UNITS");
-    const auto scales = concat_numbers(*this, "ANALOG", "SCALE", false);
-    auto offsets = concat_numbers(*this, "ANALOG", "OFFSET", I.analog_unsigned);
-    if (offsets.empty()) offsets = concat_numbers(*this, "ANALOG", "OFFSETS", I.analog_unsigned);
-    I.analog.resize(I.analog_channels);
-    for (std::uint32_t c = 0; c < I.analog_channels; ++c) {
-      auto& ch = I.analog[c];
-      if (c < labels.size()) ch.label = labels[c];
-      if (c < units.size()) ch.units = units[c];
-      if (c < scales.size() && std::isfinite(scales[c])) ch.scale = scales[c];
-      if (c < offsets.size() && std::isfinite(offsets[c])) ch.offset = offsets[c];
-    }
-  }
-
   // Frame size and data start.
   const std::uint64_t word = I.storage == C3dStorage::kFloat ? 4 : 2;
   I.frame_bytes = (static_cast<std::uint64_t>(I.points) * 4 + I.analog_words_per_frame) * word;
@@ -451,6 +427,82 @@ void C3dReader::resolve() {
                                               ") or POINT:DATA_START; cannot locate the frames");
   }
   I.data_start = static_cast<std::uint64_t>(ds_block - 1) * 512;
+
+
+  // Analog words per frame: the header's word 3 against ANALOG:USED x ANALOG:RATE / POINT:RATE
+  // (and ANALOG:USED x header word 10). Where they disagree, the layout whose frames fill the data
+  // block (frames x (points x 4 + analog words) x word size from DATA_START, less than one frame
+  // or one block left over) is the one used, with a warning: read with the wrong one, frame 0 is
+  // right and every later frame reads analog words as points.
+  {
+    const std::uint64_t avail_bytes = size > I.data_start ? size - I.data_start : 0;
+    auto fills = [&](std::uint64_t words) {
+      const std::uint64_t fb = (static_cast<std::uint64_t>(I.points) * 4 + words) * word;
+      if (fb == 0 || stated <= 0) return false;
+      const double need = static_cast<double>(fb) * static_cast<double>(stated);
+      return need <= static_cast<double>(avail_bytes) &&
+             static_cast<double>(avail_bytes) - need < static_cast<double>(std::max<std::uint64_t>(fb, 512));
+    };
+    const C3dParameter* arate = find("ANALOG", "RATE");
+    const double ar = arate ? arate->number(0) : 0.0;
+    std::vector<std::pair<std::uint64_t, std::string>> candidates;
+    if (used > 0 && used < 65536 && I.rate > 0 && plausible_rate(static_cast<float>(ar))) {
+      const double per_frame = ar / I.rate;
+      if (per_frame >= 1 && per_frame < 65536 && std::fabs(per_frame - std::round(per_frame)) < 1e-3)
+        candidates.emplace_back(used * static_cast<std::uint64_t>(std::llround(per_frame)),
+                                "ANALOG:USED x ANALOG:RATE / POINT:RATE");
+    }
+    if (used > 0 && used < 65536 && h_analog_per_frame_ > 0)
+      candidates.emplace_back(static_cast<std::uint64_t>(used) * h_analog_per_frame_, "ANALOG:USED x header word 10");
+    bool disagree = false;
+    for (const auto& c : candidates) disagree |= c.first != h_analog_words_;
+    if (disagree && !fills(h_analog_words_)) {
+      for (const auto& [words, from] : candidates) {
+        if (words == h_analog_words_ || !fills(words)) continue;
+        I.warnings.push_back("header word 3 states " + std::to_string(h_analog_words_) +
+                             " analog words per frame but the data block holds " + std::to_string(words) + " (" + from +
+                             "); using " + std::to_string(words));
+        I.analog_words_per_frame = static_cast<std::uint32_t>(words);
+        I.analog_channels = used;
+        I.analog_samples_per_frame = static_cast<std::uint32_t>(words / used);
+        I.frame_bytes = (static_cast<std::uint64_t>(I.points) * 4 + words) * word;
+        std::erase_if(I.warnings, [](const std::string& w) { return w.find("ignoring analog") != std::string::npos; });
+        break;
+      }
+    } else if (disagree && h_analog_words_ > 0 && I.analog_channels > 0) {
+      for (const auto& [words, from] : candidates)
+        if (words != h_analog_words_) {
+          I.warnings.push_back(from + " gives " + std::to_string(words) + " analog words per frame but header word 3 states " +
+                               std::to_string(h_analog_words_) + ", which the data block's size supports; using the header");
+          break;
+        }
+    }
+  }
+  auto fill_analog = [&] {
+    if (I.analog_channels == 0) return;
+    const C3dParameter* arate = find("ANALOG", "RATE");
+    const double ar = arate ? arate->number(0) : 0.0;
+    if (plausible_rate(static_cast<float>(ar))) I.analog_rate = ar;
+    else I.analog_rate = I.rate * I.analog_samples_per_frame;
+    const C3dParameter* gs = find("ANALOG", "GEN_SCALE");
+    if (gs && !gs->numbers.empty() && std::isfinite(gs->number(0))) I.analog_gen_scale = gs->number(0);
+    const std::string fmt = upper_trim(first_string(find("ANALOG", "FORMAT")));
+    I.analog_unsigned = fmt == "UNSIGNED";
+    const auto labels = concat_strings(*this, "ANALOG", "LABELS");
+    const auto units = concat_strings(*this, "ANALOG", "UNITS");
+    const auto scales = concat_numbers(*this, "ANALOG", "SCALE", false);
+    auto offsets = concat_numbers(*this, "ANALOG", "OFFSET", I.analog_unsigned);
+    if (offsets.empty()) offsets = concat_numbers(*this, "ANALOG", "OFFSETS", I.analog_unsigned);
+    I.analog.resize(I.analog_channels);
+    for (std::uint32_t c = 0; c < I.analog_channels; ++c) {
+      auto& ch = I.analog[c];
+      if (c < labels.size()) ch.label = labels[c];
+      if (c < units.size()) ch.units = units[c];
+      if (c < scales.size() && std::isfinite(scales[c])) ch.scale = scales[c];
+      if (c < offsets.size() && std::isfinite(offsets[c])) ch.offset = offsets[c];
+    }
+  };
+  fill_analog();
 
   // Frames that can actually be read.
   if (I.frame_bytes == 0) {

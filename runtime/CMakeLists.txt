@@ -6,6 +6,9 @@ find_package(X11 REQUIRED)  # MIT-SHM presentation of the window (X11::Xext)
 find_library(BONELESS_STB_LIBRARY NAMES stb REQUIRED)
 
 add_library(boneless_runtime STATIC
+  animation_writer.cpp
+  glb_animation_writer.cpp
+  usd_writer.cpp
   camera.cpp
   internal/contact_shadow.cpp
   face_culling.cpp

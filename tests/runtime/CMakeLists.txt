@@ -2,6 +2,13 @@
 # reason when there is none. ASan: lavapipe "leaks" ~112 bytes at vkDestroyInstance once the
 # driver is unloaded (a false positive, see ENVIRONMENT.md), hence detect_leaks=0 on them.
 boneless_test(NAME runtime_renderer_test SOURCES renderer_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets)
+# Animated-mesh outputs (MDD, USD, glTF morph targets, PC2); the USD golden file is in golden/.
+boneless_test(NAME runtime_animation_writer_test SOURCES animation_writer_test.cpp LIBS boneless::runtime TinyGLTF::TinyGLTF)
+target_compile_definitions(runtime_animation_writer_test PRIVATE BONELESS_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Our MDD, PC2 and glTF read back by Blender (Debian blender, headless, about 10 s): label interop.
+boneless_test(NAME runtime_blender_interop_test SOURCES blender_interop_test.cpp LIBS boneless::runtime boneless::meshio
+              LABELS interop)
+target_compile_definitions(runtime_blender_interop_test PRIVATE BONELESS_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 boneless_test(NAME runtime_output_test SOURCES output_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets)
 boneless_test(NAME runtime_player_test SOURCES player_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets nlohmann_json::nlohmann_json)
 
