@@ -18,7 +18,7 @@
 
 #include "core/mesh.h"
 #include "eval/arap_baseline.h"
-#include "eval/laplacian_baseline.h"
+#include "solver/laplacian_baseline.h"
 #include "meshio/mesh_io.h"
 #include "offline/markers/marker_suggest.h"
 #include "offline/pyramid/pyramid_morph.h"
@@ -97,7 +97,7 @@ void pose_table(const fs::path& dir, const std::string& animal, std::size_t hand
     solver::Decoder decoder(rig, settings);
     decoder.decode(targets_f);
     const std::vector<Vec3d> xm = from_rig(decoder.welded_positions());
-    const std::vector<Vec3d> xl = from_rig(eval::laplacian_deform(*rig, targets_f));
+    const std::vector<Vec3d> xl = from_rig(solver::laplacian_deform(*rig, targets_f));
     t0 = std::chrono::steady_clock::now();
     eval::ArapDeformer arap(rest, welded.triangles, handles);
     eval::ArapReport ar;

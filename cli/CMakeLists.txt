@@ -8,8 +8,10 @@ add_executable(boneless
   clip_options.cpp
   cmd_accuracy.cpp
   cmd_bake.cpp
+  cmd_contours.cpp cmd_fit_contours.cpp
   cmd_crossparam.cpp
   cmd_deform.cpp
+  cmd_edit.cpp cmd_morph.cpp
   cmd_demo.cpp
   cmd_export.cpp
   cmd_generate.cpp
@@ -22,4 +24,6 @@ target_include_directories(boneless PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless PRIVATE
   boneless::core boneless::meshio boneless::assets boneless::mocap_io boneless::solver boneless::runtime
   boneless::markers boneless::crossparam boneless::preview boneless::eval boneless::pipeline
+  boneless::pyramid
+  boneless::contours
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -19,7 +19,7 @@
 #include "core/error.h"
 #include "core/mesh.h"
 #include "eval/arap_baseline.h"
-#include "eval/laplacian_baseline.h"
+#include "solver/laplacian_baseline.h"
 #include "meshio/mesh_io.h"
 #include "offline/pyramid/pyramid_solve.h"
 #include "solver/decoder.h"
@@ -155,7 +155,7 @@ EditResult run_method(const EditArgs& a, const Mesh& mesh, const WeldedMesh& wel
     const auto rig = std::make_shared<const solver::Rig>(bake_for(mesh, handles, a.threads));
     if (a.method == "laplacian") {
       r.seconds_setup = seconds_since(t0);
-      r.welded = from_rig_order(*rig, welded.map, eval::laplacian_deform(*rig, targets_f));
+      r.welded = from_rig_order(*rig, welded.map, solver::laplacian_deform(*rig, targets_f));
     } else {
       solver::DecoderSettings settings;
       settings.threads = std::max(1u, a.threads);

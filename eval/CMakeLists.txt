@@ -1,6 +1,7 @@
 # boneless::eval: glTF skinning ground truth, the accuracy harness, fold and stretch counts.
 add_library(boneless_eval STATIC
   accuracy.cpp
+  arap_baseline.cpp
   fold_count.cpp
   gltf_skinning.cpp)
 add_library(boneless::eval ALIAS boneless_eval)

@@ -2,4 +2,7 @@
 # solver, and draw their --png pictures through preview/.
 add_subdirectory(preview)
 add_subdirectory(markers)
+add_subdirectory(pyramid)
 add_subdirectory(crossparam)
+add_subdirectory(contours)
+add_subdirectory(shuffler)

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "core/mesh.h"
-#include "eval/laplacian_baseline.h"
+#include "solver/laplacian_baseline.h"
 #include "meshio/mesh_io.h"
 #include "offline/markers/marker_suggest.h"
 #include "offline/pyramid/pyramid_morph.h"
@@ -63,7 +63,7 @@ TEST(PyramidReal, SumnerCatPosesBeatTheLaplacianBaselineWith16Handles) {
     }
     pyramid::SolveReport report;
     const std::vector<Vec3d> xp = pyr.solve(targets, {}, {}, &report);
-    const std::vector<Vec3d> lap_rig = eval::laplacian_deform(rig, targets_f);
+    const std::vector<Vec3d> lap_rig = solver::laplacian_deform(rig, targets_f);
     std::vector<Vec3d> xl(rest.size());
     for (std::size_t w = 0; w < rest.size(); ++w) xl[w] = lap_rig[rig.file_to_welded[welded.map.welded_to_file[w]]];
     const double ep = mean_error_pct(xp, truth, diag), el = mean_error_pct(xl, truth, diag);
