@@ -1,6 +1,7 @@
 #include "pipeline/demo.h"
 
 #include "assets/humanoid.h"
+#include "assets/shapes.h"
 #include "core/error.h"
 #include "meshio/marker_map.h"
 #include "meshio/mesh_io.h"
