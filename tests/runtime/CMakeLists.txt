@@ -21,8 +21,9 @@ if(BONELESS_XVFB_RUN)
   add_test(NAME runtime_window_test
            COMMAND ${BONELESS_XVFB_RUN} -a -s "-screen 0 1280x720x24 -nolisten tcp"
                    $<TARGET_FILE:runtime_window_test> --gtest_filter=Window*)
+  # Registered by hand, so without gtest_discover_tests' skip pattern: add it, or a skip passes.
   set_tests_properties(runtime_window_test PROPERTIES LABELS window TIMEOUT 120
-                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
 boneless_test(NAME runtime_no_device_test SOURCES no_device_test.cpp LIBS boneless::runtime boneless::assets)
 boneless_test(NAME runtime_texture_test SOURCES texture_test.cpp LIBS boneless::runtime boneless::meshio boneless::assets)

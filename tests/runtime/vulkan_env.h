@@ -1,7 +1,10 @@
 // Test helpers for Vulkan tests: XDG_RUNTIME_DIR (the loader otherwise warns about Wayland),
 // the installed ICD drivers and layers kept loaded (RTLD_NODELETE) so that LeakSanitizer still
 // sees what lavapipe and the validation layer keep after vkDestroyInstance as reachable, and skipping with the reason
-// when no Vulkan device exists on the machine.
+// when no Vulkan device exists on the machine. Whether one exists is asked of the loader directly
+// (vkEnumeratePhysicalDevices), not read from the renderer's error: where a device exists, a
+// renderer that fails to start (a shader, a pipeline, a format) fails the test. With CI=true the
+// machine is expected to have one (lavapipe), so a missing device fails too.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,9 +14,12 @@
 #include <fstream>
 #include <regex>
 
+#include <vulkan/vulkan.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "runtime/renderer.h"
@@ -59,22 +65,67 @@ inline void prepare_vulkan_env() {
   }
 }
 
-// An offscreen renderer, or nullptr with the error message in `why` (no device).
+// Physical devices the Vulkan loader reports (0 without a loader or driver, with the reason in
+// `why`). Asks the loader itself (dlopen, no link to Vulkan), independent of the renderer.
+inline std::uint32_t vulkan_device_count(std::string& why) {
+  prepare_vulkan_env();
+  void* lib = ::dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
+  if (!lib) {
+    why = "no Vulkan loader (libvulkan.so.1)";
+    return 0;
+  }
+  const auto gipa = reinterpret_cast<PFN_vkGetInstanceProcAddr>(::dlsym(lib, "vkGetInstanceProcAddr"));
+  const auto create = gipa ? reinterpret_cast<PFN_vkCreateInstance>(gipa(nullptr, "vkCreateInstance")) : nullptr;
+  if (!create) {
+    why = "the Vulkan loader has no vkCreateInstance";
+    return 0;
+  }
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.apiVersion = VK_API_VERSION_1_0;
+  VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ci.pApplicationInfo = &app;
+  VkInstance instance = VK_NULL_HANDLE;
+  if (create(&ci, nullptr, &instance) != VK_SUCCESS) {
+    why = "vkCreateInstance failed: no Vulkan driver";
+    return 0;
+  }
+  const auto enumerate = reinterpret_cast<PFN_vkEnumeratePhysicalDevices>(gipa(instance, "vkEnumeratePhysicalDevices"));
+  const auto destroy = reinterpret_cast<PFN_vkDestroyInstance>(gipa(instance, "vkDestroyInstance"));
+  std::uint32_t n = 0;
+  if (enumerate) enumerate(instance, &n, nullptr);
+  if (destroy) destroy(instance, nullptr);
+  if (n == 0) why = "the Vulkan loader reports no physical device";
+  return n;
+}
+
+// True when the environment says this is CI (CI=true), where a skip would hide a regression.
+inline bool running_in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string(ci) == "true";
+}
+
+// An offscreen renderer, or nullptr with the reason in `why` when the machine has no Vulkan
+// device. Where a device exists, the renderer's error is rethrown: the test fails with it.
 inline std::unique_ptr<runtime::Renderer> try_offscreen(std::uint32_t w, std::uint32_t h,
                                                         const runtime::RendererOptions& options, std::string& why) {
   prepare_vulkan_env();
   try {
     return runtime::Renderer::create(runtime::RenderTarget::kOffscreen, w, h, options);
   } catch (const std::runtime_error& e) {
-    why = e.what();
+    std::string none;
+    if (vulkan_device_count(none) > 0)
+      throw std::runtime_error(std::string("a Vulkan device exists, but the renderer failed: ") + e.what());
+    why = std::string(e.what()) + " (" + none + ")";
     return nullptr;
   }
 }
 
 }  // namespace boneless::test
 
-// Creates `var` (an offscreen renderer) or skips the test when the machine has no Vulkan device.
-#define BONELESS_OFFSCREEN_OR_SKIP(var, w, h, options)                    \
-  std::string var##_why;                                                  \
-  auto var = ::boneless::test::try_offscreen((w), (h), (options), var##_why); \
+// Creates `var` (an offscreen renderer) or skips the test when the machine has no Vulkan device
+// (fails instead with CI=true). A renderer that fails where a device exists fails the test.
+#define BONELESS_OFFSCREEN_OR_SKIP(var, w, h, options)                                       \
+  std::string var##_why;                                                                     \
+  auto var = ::boneless::test::try_offscreen((w), (h), (options), var##_why);                \
+  if (!var && ::boneless::test::running_in_ci()) GTEST_FAIL() << "CI=true, no Vulkan: " << var##_why; \
   if (!var) GTEST_SKIP() << "no Vulkan: " << var##_why

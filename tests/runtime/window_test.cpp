@@ -35,9 +35,13 @@ TEST_P(WindowPresentTest, PresentsResizesScreenshotsAndCloses) {
   o.present = GetParam();
   std::string why;
   auto r = open_window(320, 240, o, why);
+  if (!r && boneless::test::running_in_ci()) GTEST_FAIL() << "CI=true: " << why;
   if (!r) GTEST_SKIP() << why;
-  // Xvfb has MIT-SHM and a 24-bit visual: the shared-memory path must not fall back there.
-  EXPECT_EQ(r->presents_through_shm(), GetParam() == WindowPresent::kShm);
+  // Xvfb has MIT-SHM and a 24-bit visual: the shared-memory path must not fall back there. Auto
+  // (README's `--present auto`) picks it for lavapipe (llvmpipe) under Xvfb, which has no DRI3.
+  const bool lavapipe = r->device_name().find("llvmpipe") != std::string::npos;
+  const bool shm = GetParam() == WindowPresent::kShm || (GetParam() == WindowPresent::kAuto && lavapipe);
+  EXPECT_EQ(r->presents_through_shm(), shm) << r->device_name();
   const Mesh mesh = make_icosphere(3);
   r->set_mesh(mesh.vertex_count(), mesh.triangles, {}, {});
   Camera cam = Camera::framing(bounding_box(mesh.positions));
@@ -78,9 +82,12 @@ TEST_P(WindowPresentTest, PresentsResizesScreenshotsAndCloses) {
   r.reset();  // closes the window, destroys the swapchain and device
 }
 
-INSTANTIATE_TEST_SUITE_P(Window, WindowPresentTest, ::testing::Values(WindowPresent::kSwapchain, WindowPresent::kShm),
+INSTANTIATE_TEST_SUITE_P(Window, WindowPresentTest,
+                         ::testing::Values(WindowPresent::kSwapchain, WindowPresent::kShm, WindowPresent::kAuto),
                          [](const ::testing::TestParamInfo<WindowPresent>& i) {
-                           return i.param == WindowPresent::kShm ? std::string("Shm") : std::string("Swapchain");
+                           return i.param == WindowPresent::kShm    ? std::string("Shm")
+                                  : i.param == WindowPresent::kAuto ? std::string("Auto")
+                                                                    : std::string("Swapchain");
                          });
 
 TEST(Window, PlayerRunsInTheWindow) {
@@ -88,6 +95,7 @@ TEST(Window, PlayerRunsInTheWindow) {
   o.validation = true;
   std::string why;
   auto r = open_window(320, 240, o, why);
+  if (!r && boneless::test::running_in_ci()) GTEST_FAIL() << "CI=true: " << why;
   if (!r) GTEST_SKIP() << why;
   WavingSource source(make_capsule(0.2f, 1.0f, 16, 8, 4), 40, 60.0, 40);
   r->set_mesh(source.rest().vertex_count(), source.rest().triangles, {}, {});
