@@ -21,3 +21,6 @@ endfunction()
 foreach(folder layout core meshio assets mocap_io solver runtime offline eval pipeline cli)
   add_subdirectory(${folder})
 endforeach()
+if(BONELESS_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)  # BENCHMARKS.md's commands run as written
+endif()
