@@ -10,6 +10,8 @@
 #include "solver/humanoid_scene.h"
 #include "solver/laplacian_baseline.h"
 #include "solver/solver_test_util.h"
+#include "support/fold_judge.h"
+#include "support/shape_change.h"
 
 namespace boneless::solver {
 namespace {
@@ -80,23 +82,33 @@ TEST(Decoder, ThreadCountDoesNotChangeTheResult) {
   }
 }
 
+// The walk's worst G over 10 frames (printed): 3.6e-5 with issue 15's decoder in progress
+// (2026-12-21); bounded at 2x 1e-4 to leave 3ab2a9d's decoder room (the bound was 1e-3, which the
+// Laplacian baseline meets too).
+constexpr double kWalkWorstG = 1e-4;
+
 TEST(Decoder, WalkCycleHasSmallEnergyAndNoFolds) {
   const auto scene = test::make_humanoid_scene(8000);
   const auto rig = bake(scene.mesh, scene.markers);
   DecoderSettings s;
   s.full_energy = true;
   Decoder dec(rig, s);
+  double worst_g = 0.0;
   for (int f = 0; f < 10; ++f) {
     const auto targets = scene.targets(0.11 * f);
     const FrameReport& r = dec.decode(targets);
     ASSERT_FALSE(r.fell_back) << r.reason;
-    EXPECT_LE(r.energy, 1e-3) << "frame " << f;
+    worst_g = std::max(worst_g, r.energy);
+    EXPECT_LE(r.energy, 2.0 * kWalkWorstG) << "frame " << f;
     EXPECT_LE(r.energy_opt, r.energy_opt_initial);
-    EXPECT_EQ(test::count_folds(scene.mesh.positions, dec.positions(), scene.mesh.triangles), 0u) << "frame " << f;
+    EXPECT_EQ(test::count_inverted(scene.mesh.positions, dec.positions(), scene.mesh.triangles), 0u) << "frame " << f;
     for (std::size_t k = 0; k < targets.size(); ++k)
       EXPECT_EQ(dec.positions()[scene.markers[k].file_vertex], targets[k]) << "markers sit on their targets";
   }
+  std::cout << "[ humanoid 8K walk, 10 frames ] worst G " << worst_g << "\n";
 }
+
+constexpr double kFreeMarkerWorst = 0.005;  // of the diagonal; the bound is twice this
 
 TEST(Decoder, InvalidAndNonFiniteMarkersAreSolvedFree) {
   const auto scene = test::make_humanoid_scene(5000);
@@ -117,12 +129,16 @@ TEST(Decoder, InvalidAndNonFiniteMarkersAreSolvedFree) {
   EXPECT_EQ(r.markers_free, 10u);
   EXPECT_EQ(r.markers_fixed, 30u);
   for (const Vec3f& p : dec.positions()) ASSERT_TRUE(p.allFinite());
-  // A free marker lands near where its joint carries it (within a tenth of the diagonal).
+  // A free marker lands near where its joint carries it: 0.14 % of the diagonal at worst with issue
+  // 15's decoder in progress (2026-12-21, printed); bounded at 1 % (it was 10 %).
   const auto truth = scene.targets(0.4);
+  double worst = 0.0;
   for (std::size_t k : {0u, 1u, 2u, 5u}) {
     const double err = (dec.positions()[scene.markers[k].file_vertex] - truth[k]).norm() / rig->diagonal;
-    EXPECT_LT(err, 0.1) << scene.markers[k].name;
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 2.0 * kFreeMarkerWorst) << scene.markers[k].name;
   }
+  std::cout << "[ humanoid 5K, 20 % markers free ] worst free-marker distance " << worst << " of the diagonal\n";
   EXPECT_LT(r.energy, 10.0 * g_full + 1e-4);
 }
 
@@ -158,9 +174,19 @@ TEST(Decoder, BeatsTheLaplacianBaselineOnALargeRotation) {
   Decoder dec(rig, s);
   const FrameReport& r = dec.decode(targets);
   ASSERT_FALSE(r.fell_back);
-  const double g_lap = dec.full_energy(laplacian_deform(*rig, targets));
-  std::cout << "[ humanoid 5K limb 90 deg ] mean-value G = " << r.energy << ", Laplacian G = " << g_lap << "\n";
-  EXPECT_LE(r.energy, 1e-3);
+  // "Better" by neutral shape metrics (edge-length and dihedral change against the rest mesh),
+  // not by G, which is the decoder's own objective.
+  const std::vector<Vec3d> lap = laplacian_deform(*rig, targets);
+  const double g_lap = dec.full_energy(lap);
+  std::vector<Vec3f> lap_file(scene.mesh.vertex_count());
+  for (std::size_t i = 0; i < lap_file.size(); ++i) lap_file[i] = lap[rig->file_to_welded[i]].cast<float>();
+  const test::ShapeChangeMeter meter(scene.mesh.positions, scene.mesh.triangles);
+  const test::ShapeChange ours = meter.measure(dec.positions()), other = meter.measure(lap_file);
+  std::cout << "[ humanoid 5K limb 90 deg ] mean-value G = " << r.energy << ", Laplacian G = " << g_lap
+            << "; edge change " << ours.edge << " (Laplacian " << other.edge << "), dihedral change " << ours.dihedral
+            << " (Laplacian " << other.dihedral << ")\n";
+  EXPECT_LT(ours.edge, other.edge);
+  EXPECT_LT(ours.dihedral, other.dihedral);
   EXPECT_LT(r.energy, g_lap);
 }
 
@@ -173,6 +199,7 @@ TEST(Decoder, HeldMarkersStayInsideTheirRings) {
   const auto rig = bake(scene.mesh, scene.markers);
   DecoderSettings s;
   s.full_energy = true;
+  s.energy = ShapeEnergy::kMeanValue;  // the G sweeps' marker attachment (the ARAP decode does not minimise G)
   Decoder dec(rig, s);
   const FrameReport& r = dec.decode(scene.targets(0.7));
   ASSERT_FALSE(r.fell_back);

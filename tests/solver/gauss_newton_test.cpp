@@ -2,8 +2,8 @@
 // (more slowly than exact Gauss-Newton), freed markers are unknowns, and the multiresolution
 // decode's G is printed beside the full-resolution G that Gauss-Newton reaches from it (the
 // factor was 3.3 before held markers' terms were in G and 24 since, 2026-12-14: the sweeps with
-// the markers attached trade G for error against ground truth; see BENCHMARKS.md). Only G <= 1e-3
-// and "the reference is no worse" are asserted.
+// the markers attached trade G for error against ground truth; see BENCHMARKS.md). Asserted: G
+// and the factor within 2x of those values, and the reference no worse.
 #include "solver/internal/gauss_newton.h"
 
 #include <gtest/gtest.h>
@@ -67,6 +67,8 @@ TEST(GaussNewton, EnergyNeverIncreasesAndExactConvergesFaster) {
   EXPECT_LT(stats[1].final_energy, stats[0].final_energy);
 }
 
+constexpr double kFreedDrop = 7200.0;  // G's drop at 3ab2a9d (printed)
+
 TEST(GaussNewton, FreedMarkersBecomeUnknowns) {
   Problem p = bent_capsule();
   GaussNewtonSolver solver(p.set, p.markers, p.rest.size());
@@ -81,7 +83,11 @@ TEST(GaussNewton, FreedMarkersBecomeUnknowns) {
   GaussNewtonOptions o;
   o.max_iterations = 20;
   const GaussNewtonStats s = solver.solve(x, fixed, o);
-  EXPECT_LT(s.final_energy, 0.5 * s.initial_energy);
+  std::cout << "[ bent capsule, a third of the markers freed ] G " << s.initial_energy << " -> " << s.final_energy
+            << " (" << s.initial_energy / s.final_energy << "x lower)\n";
+  // G drops 7,200x at 3ab2a9d and 48,000x with issue 15's decoder in progress (2026-12-21);
+  // asserted: at least half of the smaller drop (it was only "halves").
+  EXPECT_LT(s.final_energy, s.initial_energy / (0.5 * kFreedDrop));
   for (std::size_t k = 0; k < p.markers.size(); ++k) {
     if (fixed[k])
       EXPECT_EQ(x[p.markers[k]], before[p.markers[k]]);
@@ -89,6 +95,8 @@ TEST(GaussNewton, FreedMarkersBecomeUnknowns) {
       EXPECT_GT((x[p.markers[k]] - before[p.markers[k]]).norm(), 1e-3);
   }
 }
+
+constexpr double kMultiresG = 1.8e-4, kMultiresFactor = 24.0;
 
 TEST(GaussNewton, MultiresolutionDecodeIsCloseToTheConvergedFullResolutionEnergy) {
   const auto scene = test::make_humanoid_scene(5000);
@@ -107,7 +115,11 @@ TEST(GaussNewton, MultiresolutionDecodeIsCloseToTheConvergedFullResolutionEnergy
   std::cout << "[ humanoid 5K walk t=0.7 ] multiresolution G = " << r.energy << " (" << r.ms_total
             << " ms), full-resolution GN G = " << ref.energy << " after " << ref.stats.iterations
             << " iterations; factor " << r.energy / ref.energy << "\n";
-  EXPECT_LE(r.energy, 1e-3);
+  // G and the factor (printed) within 2x of the values at 385664a-3ab2a9d, 1.8e-4 and 24 (issue
+  // 15's decoder in progress gives 4.5e-5 and 2.1, 2026-12-21). Before, G was bounded by 1e-3,
+  // which the Laplacian baseline meets too, and ref <= decode, true by construction.
+  EXPECT_LE(r.energy, 2.0 * kMultiresG);
+  EXPECT_LE(r.energy / ref.energy, 2.0 * kMultiresFactor);
   EXPECT_LE(ref.energy, r.energy);
 }
 
