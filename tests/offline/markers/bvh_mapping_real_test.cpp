@@ -116,7 +116,7 @@ TEST(BvhMappingReal, SkinPointsFoldLessThanJointCentres) {
     solver::DecoderSettings ds;
     ds.threads = 2;
     solver::Decoder decoder(rig, ds);
-    const FoldCounter folds(body.positions, body.triangles);
+    const eval::FoldCounter folds(body.positions, body.triangles);
     mocap::RetargetFrame frame;
     std::size_t total = 0, frames = 0;
     for (std::int64_t f = 0; f < retarget.frame_count(); f += 3, ++frames) {
