@@ -270,7 +270,7 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
     const std::size_t n = std::min(opt.worst, order.size());
     std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(n), order.end(),
                       [&](std::uint32_t a, std::uint32_t b) { return vmax[a] > vmax[b] || (vmax[a] == vmax[b] && a < b); });
-    const GltfSkin& skin = asset.skins[std::size_t(character.skin_index())];
+    const GltfSkin& skin = character.joint_table();  // what asset.joints indexes (every skin combined)
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t w = order[i];
       WorstVertex wv;

@@ -200,12 +200,12 @@ std::vector<Mat4d> world_matrices(const GltfAsset& asset, std::span<const Mat4d>
 SkinnedCharacter::SkinnedCharacter(const GltfAsset& asset, const std::string& file) : asset_(asset), file_(file) {
   const std::size_t nv = asset.mesh.vertex_count();
   if (asset.mesh_node < 0 || asset.nodes[std::size_t(asset.mesh_node)].skin < 0)
-    throw InputError(file, "", "the mesh is not instantiated by a skinned node (no skin to evaluate)");
+    throw InputError(file, "", "no mesh is instantiated by a skinned node (no skin to evaluate)");
   skin_ = asset.nodes[std::size_t(asset.mesh_node)].skin;
   if (std::size_t(skin_) >= asset.skins.size()) throw InputError(file, "", "the mesh node's skin is out of range");
   if (asset.joints.size() != nv || asset.weights.size() != nv)
     throw InputError(file, "", "the skinned mesh has no JOINTS_0 / WEIGHTS_0 for every vertex");
-  const GltfSkin& sk = asset.skins[std::size_t(skin_)];
+  const GltfSkin& sk = asset.skin_joints;
   if (sk.inverse_bind_matrices.size() != sk.joints.size())
     throw InputError(file, "skin " + std::to_string(skin_), "inverse bind matrices do not match the joints");
   for (int j : sk.joints)
@@ -226,15 +226,19 @@ SkinnedCharacter::SkinnedCharacter(const GltfAsset& asset, const std::string& fi
     }
     for (int k = 0; k < 4; ++k) weights_[v][k] = sum > 0 ? float(asset.weights[v][k] / sum) : 0.0f;
   }
+  // The node whose transform a vertex without weights keeps: its instance's.
+  vertex_node_.assign(nv, asset.mesh_node);
+  for (const GltfMeshInstance& inst : asset.instances)
+    for (std::uint32_t v = inst.first_vertex; v < inst.first_vertex + inst.vertex_count && v < nv; ++v)
+      vertex_node_[v] = inst.node >= 0 ? inst.node : asset.mesh_node;
 }
 
 std::vector<Vec3f> SkinnedCharacter::skin(std::span<const Mat4d> world) const {
   BONELESS_ASSERT(world.size() == asset_.nodes.size(), "one world matrix per node");
-  const GltfSkin& sk = asset_.skins[std::size_t(skin_)];
+  const GltfSkin& sk = asset_.skin_joints;
   std::vector<Mat4d> joint(sk.joints.size());
   for (std::size_t j = 0; j < joint.size(); ++j)
     joint[j] = world[std::size_t(sk.joints[j])] * sk.inverse_bind_matrices[j];
-  const Mat4d& node_world = world[std::size_t(asset_.mesh_node)];
   const std::size_t nv = asset_.mesh.vertex_count();
   std::vector<Vec3f> out(nv);
   for (std::size_t v = 0; v < nv; ++v) {
@@ -248,7 +252,7 @@ std::vector<Vec3f> SkinnedCharacter::skin(std::span<const Mat4d> world) const {
       acc += double(w) * (joint[asset_.joints[v][k]] * p);
       wsum += w;
     }
-    if (wsum == 0) acc = node_world * p;
+    if (wsum == 0) acc = world[std::size_t(vertex_node_[v])] * p;
     out[v] = acc.head<3>().cast<float>();
   }
   return out;

@@ -38,16 +38,18 @@ std::vector<Mat4d> animated_local_matrices(const GltfAsset& asset, int animation
 // asset.nodes.size() (BONELESS_ASSERT).
 std::vector<Mat4d> world_matrices(const GltfAsset& asset, std::span<const Mat4d> local);
 
-// A skinned character ready to be posed: the skin of the mesh node, weights normalised.
+// A skinned character ready to be posed: every mesh instance of the scene (GltfAsset: skinned
+// instances through their skins, unskinned ones riding rigidly on their nodes, all through the
+// combined joint table GltfAsset::skin_joints), weights normalised.
 class SkinnedCharacter {
  public:
-  // Throws InputError(file, ...) when the asset has no skinned mesh (no JOINTS_0/WEIGHTS_0 or no
-  // skin on the mesh node), or a joint index with a non-zero weight is past the skin's joints.
+  // Throws InputError(file, ...) when the asset has no skinned mesh instance (no JOINTS_0/WEIGHTS_0
+  // or no skin on any mesh node), or a joint index with a non-zero weight is past the joints.
   explicit SkinnedCharacter(const GltfAsset& asset, const std::string& file = "");
 
   // Skinned positions (file vertex order) for the given world matrices of all nodes. Vertices
-  // whose weights are all zero keep the mesh node's world transform (spec: undefined; this keeps
-  // them with the character).
+  // whose weights are all zero keep their instance node's world transform (spec: undefined; this
+  // keeps them with the character).
   std::vector<Vec3f> skin(std::span<const Mat4d> world) const;
 
   // Skinned positions at time t of `animation` (-1: the nodes' rest transforms).
@@ -57,7 +59,9 @@ class SkinnedCharacter {
   std::pair<double, double> time_range(int animation) const;
 
   const GltfAsset& asset() const { return asset_; }
-  int skin_index() const { return skin_; }
+  int skin_index() const { return skin_; }  // the first skinned instance's skin
+  // The joint table GltfAsset::joints indexes (every skin of the scene combined).
+  const GltfSkin& joint_table() const { return asset_.skin_joints; }
   // Weights after normalisation, per vertex.
   const std::vector<std::array<float, 4>>& weights() const { return weights_; }
 
@@ -66,6 +70,7 @@ class SkinnedCharacter {
   std::string file_;
   int skin_ = -1;
   std::vector<std::array<float, 4>> weights_;
+  std::vector<int> vertex_node_;  // per vertex: its instance's node
 };
 
 }  // namespace boneless::eval

@@ -6,12 +6,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "core/byte_reader.h"
 #include "core/error.h"
 #include "core/text_reader.h"
-#include "meshio/triangulate.h"
+#include "meshio/gltf_reader_internal.h"
 
 namespace boneless {
 
@@ -55,311 +56,7 @@ bool keep_data_uri_image(tinygltf::Image* image, const int, std::string*, std::s
   return true;
 }
 
-int components_of(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-    default: return 0;
-  }
-}
-
-std::size_t component_size(int ctype) {
-  switch (ctype) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-    default: return 0;
-  }
-}
-
-struct Reader {
-  const tinygltf::Model& model;
-  std::string file;
-
-  [[noreturn]] void fail(const std::string& where, const std::string& reason) const {
-    throw InputError(file, where, reason);
-  }
-
-  // Location of accessor `idx`'s elements, all bounds checked. `data` is null for an accessor
-  // without a buffer view (all zeros by the spec).
-  struct View {
-    const unsigned char* data = nullptr;
-    std::size_t stride = 0, count = 0;
-    int comps = 0, ctype = 0;
-    bool normalized = false;
-  };
-
-  View view(int idx, const char* use) const {
-    const std::string where = "accessor " + std::to_string(idx);
-    if (idx < 0 || std::size_t(idx) >= model.accessors.size())
-      fail(use, std::string("refers to accessor ") + std::to_string(idx) + " but the file has " +
-                    std::to_string(model.accessors.size()));
-    const tinygltf::Accessor& a = model.accessors[std::size_t(idx)];
-    View v;
-    v.comps = components_of(a.type);
-    v.ctype = a.componentType;
-    v.normalized = a.normalized;
-    v.count = a.count;
-    const std::size_t csize = component_size(a.componentType);
-    if (v.comps == 0 || csize == 0) fail(where, "unknown accessor type or component type");
-    if (a.sparse.isSparse) fail(where, "sparse accessors are not supported");
-    const std::size_t elem = csize * std::size_t(v.comps);
-    if (a.bufferView < 0) {
-      if (a.count > (1u << 26)) fail(where, "accessor without data declares " + std::to_string(a.count) + " elements");
-      return v;
-    }
-    if (std::size_t(a.bufferView) >= model.bufferViews.size())
-      fail(where, "refers to bufferView " + std::to_string(a.bufferView) + " but the file has " +
-                      std::to_string(model.bufferViews.size()));
-    const tinygltf::BufferView& bv = model.bufferViews[std::size_t(a.bufferView)];
-    if (bv.buffer < 0 || std::size_t(bv.buffer) >= model.buffers.size())
-      fail(where, "its bufferView " + std::to_string(a.bufferView) + " refers to a missing buffer");
-    const tinygltf::Buffer& buf = model.buffers[std::size_t(bv.buffer)];
-    v.stride = bv.byteStride ? bv.byteStride : elem;
-    if (v.stride < elem) fail(where, "byteStride " + std::to_string(bv.byteStride) + " is smaller than an element");
-    const std::uint64_t need =
-        a.count == 0 ? 0 : std::uint64_t(a.byteOffset) + std::uint64_t(v.stride) * (a.count - 1) + elem;
-    if (need > bv.byteLength)
-      fail(where, std::to_string(a.count) + " elements of " + std::to_string(elem) + " bytes (stride " +
-                      std::to_string(v.stride) + ", offset " + std::to_string(a.byteOffset) +
-                      ") do not fit in bufferView " + std::to_string(a.bufferView) + " of " +
-                      std::to_string(bv.byteLength) + " bytes");
-    if (std::uint64_t(bv.byteOffset) + bv.byteLength > buf.data.size())
-      fail(where, "bufferView " + std::to_string(a.bufferView) + " (bytes " + std::to_string(bv.byteOffset) + ".." +
-                      std::to_string(bv.byteOffset + bv.byteLength) + ") lies outside buffer " +
-                      std::to_string(bv.buffer) + " of " + std::to_string(buf.data.size()) + " bytes");
-    v.data = buf.data.data() + bv.byteOffset + a.byteOffset;
-    return v;
-  }
-
-  static double component(const unsigned char* p, int ctype, bool normalized) {
-    auto get = [&](auto t) {
-      decltype(t) x;
-      std::memcpy(&x, p, sizeof x);
-      return x;
-    };
-    switch (ctype) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: return get(float{});
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: return get(double{});
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? get(std::uint8_t{}) / 255.0 : get(std::uint8_t{});
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-        return normalized ? get(std::uint16_t{}) / 65535.0 : get(std::uint16_t{});
-      case TINYGLTF_COMPONENT_TYPE_BYTE:
-        return normalized ? std::max(get(std::int8_t{}) / 127.0, -1.0) : get(std::int8_t{});
-      case TINYGLTF_COMPONENT_TYPE_SHORT:
-        return normalized ? std::max(get(std::int16_t{}) / 32767.0, -1.0) : get(std::int16_t{});
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return get(std::uint32_t{});
-      case TINYGLTF_COMPONENT_TYPE_INT: return get(std::int32_t{});
-    }
-    return 0;
-  }
-
-  // count x comps floats; throws when the accessor has another number of components.
-  std::vector<float> floats(int idx, int comps, const char* use) const {
-    View v = view(idx, use);
-    if (comps > 0 && v.comps != comps)
-      fail("accessor " + std::to_string(idx), std::string(use) + " needs " + std::to_string(comps) +
-                                                  " components per element, the accessor has " + std::to_string(v.comps));
-    std::vector<float> out(v.count * std::size_t(v.comps), 0.0f);
-    if (!v.data) return out;
-    const std::size_t cs = component_size(v.ctype);
-    for (std::size_t i = 0; i < v.count; ++i)
-      for (int k = 0; k < v.comps; ++k)
-        out[i * std::size_t(v.comps) + std::size_t(k)] =
-            float(component(v.data + i * v.stride + std::size_t(k) * cs, v.ctype, v.normalized));
-    for (float f : out)
-      if (!std::isfinite(f)) fail("accessor " + std::to_string(idx), std::string(use) + " holds NaN or infinity");
-    return out;
-  }
-
-  // Unsigned integer elements (indices, joints); float accessors are refused.
-  std::vector<std::uint32_t> uints(int idx, int comps, const char* use) const {
-    View v = view(idx, use);
-    const std::string where = "accessor " + std::to_string(idx);
-    if (v.comps != comps)
-      fail(where, std::string(use) + " needs " + std::to_string(comps) + " components, the accessor has " +
-                      std::to_string(v.comps));
-    if (v.ctype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && v.ctype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-        v.ctype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-      fail(where, std::string(use) + " must be unsigned byte, short or int");
-    std::vector<std::uint32_t> out(v.count * std::size_t(comps), 0);
-    if (!v.data) return out;
-    const std::size_t cs = component_size(v.ctype);
-    for (std::size_t i = 0; i < v.count; ++i)
-      for (int k = 0; k < comps; ++k)
-        out[i * std::size_t(comps) + std::size_t(k)] =
-            std::uint32_t(component(v.data + i * v.stride + std::size_t(k) * cs, v.ctype, false));
-    return out;
-  }
-
-  std::size_t count(int idx, const char* use) const { return view(idx, use).count; }
-};
-
-// Index of the image behind a material's base colour, or -1.
-int base_color_image_index(const tinygltf::Model& m, int material) {
-  if (material < 0 || std::size_t(material) >= m.materials.size()) return -1;
-  const int tex = m.materials[std::size_t(material)].pbrMetallicRoughness.baseColorTexture.index;
-  if (tex < 0 || std::size_t(tex) >= m.textures.size()) return -1;
-  const int img = m.textures[std::size_t(tex)].source;
-  return img < 0 || std::size_t(img) >= m.images.size() ? -1 : img;
-}
-
-// Image reference for a material's base colour: URI, or "embedded:<n>".
-std::string texture_reference(const tinygltf::Model& m, int material) {
-  const int img = base_color_image_index(m, material);
-  if (img < 0) return {};
-  const tinygltf::Image& image = m.images[std::size_t(img)];
-  if (image.bufferView >= 0 || image.uri.empty() || image.uri.rfind("data:", 0) == 0)
-    return "embedded:" + std::to_string(img);
-  return image.uri;
-}
-
-// The encoded bytes (PNG/JPEG as the file stores them) of image `img` when it lives inside the
-// file: a bufferView (bounds checked here) or a data: URI. Empty for an external image.
-std::vector<std::uint8_t> embedded_image_bytes(const Reader& r, int img) {
-  const tinygltf::Model& m = r.model;
-  const tinygltf::Image& image = m.images[std::size_t(img)];
-  const std::string where = "image " + std::to_string(img);
-  if (image.bufferView < 0) return {image.image.begin(), image.image.end()};  // data: URI (or external: empty)
-  if (std::size_t(image.bufferView) >= m.bufferViews.size())
-    r.fail(where, "refers to bufferView " + std::to_string(image.bufferView) + " but the file has " +
-                      std::to_string(m.bufferViews.size()));
-  const tinygltf::BufferView& bv = m.bufferViews[std::size_t(image.bufferView)];
-  if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
-    r.fail(where, "its bufferView " + std::to_string(image.bufferView) + " refers to a missing buffer");
-  const tinygltf::Buffer& buf = m.buffers[std::size_t(bv.buffer)];
-  if (bv.byteLength == 0) r.fail(where, "its bufferView " + std::to_string(image.bufferView) + " is empty");
-  if (std::uint64_t(bv.byteOffset) + bv.byteLength > buf.data.size())
-    r.fail(where, "bufferView " + std::to_string(image.bufferView) + " (bytes " + std::to_string(bv.byteOffset) + ".." +
-                      std::to_string(bv.byteOffset + bv.byteLength) + ") lies outside buffer " +
-                      std::to_string(bv.buffer) + " of " + std::to_string(buf.data.size()) + " bytes");
-  const auto* begin = buf.data.data() + bv.byteOffset;
-  return {begin, begin + bv.byteLength};
-}
-
-void merge_mesh(const Reader& r, GltfAsset& asset) {
-  const tinygltf::Model& m = r.model;
-  const tinygltf::Mesh& gm = m.meshes[std::size_t(asset.mesh_index)];
-  Mesh& mesh = asset.mesh;
-  bool any_normals = false, any_uvs = false, any_skin = false;
-  for (const tinygltf::Primitive& p : gm.primitives) {
-    any_normals |= p.attributes.count("NORMAL") > 0;
-    any_uvs |= p.attributes.count("TEXCOORD_0") > 0;
-    any_skin |= p.attributes.count("JOINTS_0") > 0 && p.attributes.count("WEIGHTS_0") > 0;
-  }
-  std::vector<std::uint32_t> poly(3);
-  detail::PolygonSink sink(asset.stats);
-  for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
-    const tinygltf::Primitive& p = gm.primitives[pi];
-    const std::string where = "mesh " + std::to_string(asset.mesh_index) + " primitive " + std::to_string(pi);
-    const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-      asset.warnings.push_back(where + ": point or line primitive skipped");
-      continue;
-    }
-    auto attr = [&](const char* name) {
-      auto it = p.attributes.find(name);
-      return it == p.attributes.end() ? -1 : it->second;
-    };
-    if (attr("POSITION") < 0) r.fail(where, "primitive has no POSITION attribute");
-    const std::vector<float> pos = r.floats(attr("POSITION"), 3, "POSITION");
-    const std::size_t n = pos.size() / 3;
-    const std::size_t base = mesh.positions.size();
-    if (base + n > 0xfffffff0u) r.fail(where, "more than 2^32 vertices");
-    auto check_count = [&](const std::vector<float>& v, int comps, const char* name) {
-      if (v.size() != n * std::size_t(comps))
-        r.fail(where, std::string(name) + " has " + std::to_string(v.size() / std::size_t(comps)) +
-                          " elements but POSITION has " + std::to_string(n));
-    };
-    for (std::size_t i = 0; i < n; ++i) mesh.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-    if (any_normals) {
-      if (attr("NORMAL") >= 0) {
-        const std::vector<float> nor = r.floats(attr("NORMAL"), 3, "NORMAL");
-        check_count(nor, 3, "NORMAL");
-        for (std::size_t i = 0; i < n; ++i) mesh.normals.emplace_back(nor[3 * i], nor[3 * i + 1], nor[3 * i + 2]);
-      } else {
-        mesh.normals.resize(base + n, Vec3f::Zero());
-      }
-    }
-    if (any_uvs) {
-      if (attr("TEXCOORD_0") >= 0) {
-        const std::vector<float> uv = r.floats(attr("TEXCOORD_0"), 2, "TEXCOORD_0");
-        check_count(uv, 2, "TEXCOORD_0");
-        for (std::size_t i = 0; i < n; ++i) mesh.uvs.emplace_back(uv[2 * i], uv[2 * i + 1]);
-      } else {
-        mesh.uvs.resize(base + n, Vec2f::Zero());
-      }
-    }
-    if (any_skin) {
-      if (attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0) {
-        const std::vector<std::uint32_t> j = r.uints(attr("JOINTS_0"), 4, "JOINTS_0");
-        const std::vector<float> w = r.floats(attr("WEIGHTS_0"), 4, "WEIGHTS_0");
-        if (j.size() != 4 * n) r.fail(where, "JOINTS_0 count differs from POSITION count");
-        check_count(w, 4, "WEIGHTS_0");
-        for (std::size_t i = 0; i < n; ++i) {
-          std::array<std::uint16_t, 4> jj;
-          for (int k = 0; k < 4; ++k) {
-            if (j[4 * i + std::size_t(k)] > 0xffff) r.fail(where, "JOINTS_0 value above 65535");
-            jj[std::size_t(k)] = std::uint16_t(j[4 * i + std::size_t(k)]);
-          }
-          asset.joints.push_back(jj);
-          asset.weights.push_back({w[4 * i], w[4 * i + 1], w[4 * i + 2], w[4 * i + 3]});
-        }
-      } else {
-        asset.joints.resize(base + n, {0, 0, 0, 0});
-        asset.weights.resize(base + n, {0, 0, 0, 0});
-      }
-    }
-    std::vector<std::uint32_t> idx;
-    if (p.indices >= 0) {
-      idx = r.uints(p.indices, 1, "indices");
-      for (std::size_t i = 0; i < idx.size(); ++i)
-        if (idx[i] >= n)
-          r.fail(where, "index " + std::to_string(i) + " is " + std::to_string(idx[i]) + " but the primitive has " +
-                            std::to_string(n) + " vertices");
-    } else {
-      idx.resize(n);
-      for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
-    }
-    const std::string label =
-        p.material >= 0 && std::size_t(p.material) < m.materials.size() && !m.materials[std::size_t(p.material)].name.empty()
-            ? m.materials[std::size_t(p.material)].name
-            : "primitive " + std::to_string(pi);
-    const std::uint32_t label_index = std::uint32_t(mesh.label_names.size());
-    mesh.label_names.push_back(label);
-    auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-      poly.assign({std::uint32_t(base + a), std::uint32_t(base + b), std::uint32_t(base + c)});
-      if (sink.add(mesh.positions, poly, mesh.triangles)) mesh.face_labels.push_back(label_index);
-    };
-    if (mode == TINYGLTF_MODE_TRIANGLES) {
-      if (idx.size() % 3) r.fail(where, std::to_string(idx.size()) + " indices is not a multiple of 3");
-      for (std::size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
-    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-      for (std::size_t i = 0; i + 2 < idx.size(); ++i)
-        if (i % 2 == 0) add(idx[i], idx[i + 1], idx[i + 2]);
-        else add(idx[i + 1], idx[i], idx[i + 2]);
-    } else {
-      for (std::size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
-    }
-    if (mesh.base_color_texture.empty()) {
-      mesh.base_color_texture = texture_reference(m, p.material);
-      if (mesh.base_color_texture.rfind("embedded:", 0) == 0)
-        mesh.base_color_image = embedded_image_bytes(r, base_color_image_index(m, p.material));
-    }
-  }
-  sink.finish();
-  asset.stats.set_identity_vertex_map(mesh.positions.size());
-  if (asset.stats.degenerate_faces)
-    asset.warnings.push_back(std::to_string(asset.stats.degenerate_faces) + " triangles with a repeated vertex dropped");
-}
-
-void read_nodes(const Reader& r, GltfAsset& asset) {
+void read_nodes(const detail::Reader& r, GltfAsset& asset) {
   const tinygltf::Model& m = r.model;
   const int count = int(m.nodes.size());
   asset.nodes.resize(m.nodes.size());
@@ -411,7 +108,7 @@ void read_nodes(const Reader& r, GltfAsset& asset) {
   }
 }
 
-void read_skins(const Reader& r, GltfAsset& asset) {
+void read_skins(const detail::Reader& r, GltfAsset& asset) {
   const tinygltf::Model& m = r.model;
   for (std::size_t s = 0; s < m.skins.size(); ++s) {
     const tinygltf::Skin& gs = m.skins[s];
@@ -439,20 +136,9 @@ void read_skins(const Reader& r, GltfAsset& asset) {
     }
     asset.skins.push_back(std::move(skin));
   }
-  for (std::size_t v = 0; v < asset.joints.size(); ++v) {
-    const int skin = asset.mesh_node >= 0 ? asset.nodes[std::size_t(asset.mesh_node)].skin : -1;
-    if (skin < 0) break;
-    for (int k = 0; k < 4; ++k)
-      if (asset.joints[v][std::size_t(k)] >= asset.skins[std::size_t(skin)].joints.size() &&
-          asset.weights[v][std::size_t(k)] != 0.0f)
-        r.fail("mesh " + std::to_string(asset.mesh_index), "vertex " + std::to_string(v) + " uses joint " +
-                                                                std::to_string(asset.joints[v][std::size_t(k)]) +
-                                                                " but the skin has " +
-                                                                std::to_string(asset.skins[std::size_t(skin)].joints.size()));
-  }
 }
 
-void read_animations(const Reader& r, GltfAsset& asset) {
+void read_animations(const detail::Reader& r, GltfAsset& asset) {
   const tinygltf::Model& m = r.model;
   for (std::size_t a = 0; a < m.animations.size(); ++a) {
     const tinygltf::Animation& ga = m.animations[a];
@@ -550,7 +236,76 @@ void check_json(std::string_view json, const std::string& file, std::size_t base
   }
 }
 
+// The extensions this reader handles when a file requires them.
+bool supported_required_extension(const std::string& ext) {
+  return ext == "KHR_materials_unlit" || ext == "KHR_texture_transform" || ext == "KHR_mesh_quantization" ||
+         ext == "KHR_draco_mesh_compression";
+}
+
+// Checks extensionsRequired (refusing what is not supported, by name) and collects the Draco
+// primitives. Returns the JSON tinygltf should parse instead, or "" when the original will do.
+std::string prepare_json(std::string_view json, const std::string& file, const std::string& where,
+                         detail::DracoPrimitives& draco) {
+  nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+  if (!doc.is_object()) return {};  // tinygltf reports what is wrong with it
+  if (auto req = doc.find("extensionsRequired"); req != doc.end() && req->is_array())
+    for (const auto& e : *req)
+      if (e.is_string() && !supported_required_extension(e.get<std::string>()))
+        throw InputError(file, where, "glTF requires extension '" + e.get<std::string>() + "', which is not supported");
+  bool changed = false;
+  auto meshes = doc.find("meshes");
+  if (meshes == doc.end() || !meshes->is_array()) return {};
+  for (std::size_t mi = 0; mi < meshes->size(); ++mi) {
+    auto& mesh = (*meshes)[mi];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (std::size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
+      auto& p = mesh["primitives"][pi];
+      if (!p.is_object() || !p.contains("extensions") || !p["extensions"].is_object()) continue;
+      auto ext = p["extensions"].find("KHR_draco_mesh_compression");
+      if (ext == p["extensions"].end()) continue;
+      const std::string at = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
+      if (!ext->is_object() || !ext->contains("bufferView") || !(*ext)["bufferView"].is_number_integer() ||
+          !ext->contains("attributes") || !(*ext)["attributes"].is_object())
+        throw InputError(file, at, "KHR_draco_mesh_compression needs an integer bufferView and an attributes object");
+      detail::DracoPrimitive d;
+      d.buffer_view = (*ext)["bufferView"].get<int>();
+      for (auto it = (*ext)["attributes"].begin(); it != (*ext)["attributes"].end(); ++it) {
+        if (!it.value().is_number_integer() || it.value().get<long long>() < 0 || it.value().get<long long>() > 0xffffff)
+          throw InputError(file, at, "KHR_draco_mesh_compression attribute " + it.key() + " is not a valid id");
+        d.attributes[it.key()] = it.value().get<int>();
+      }
+      if (p.contains("indices") && p["indices"].is_number_integer()) d.indices = p["indices"].get<int>();
+      p.erase("indices");
+      draco[{int(mi), int(pi)}] = d;
+      changed = true;
+    }
+  }
+  return changed ? doc.dump() : std::string();
+}
+
+// The GLB with its JSON chunk replaced (padded with spaces), the other chunks as they were.
+std::string rebuild_glb(std::string_view bytes, std::size_t json_at, std::size_t json_len, std::string json) {
+  while (json.size() % 4) json += ' ';
+  std::string out(bytes.substr(0, 12));
+  auto put = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out += char((v >> (8 * i)) & 0xff);
+  };
+  put(std::uint32_t(json.size()));
+  put(kChunkJson);
+  out += json;
+  out.append(bytes.substr(json_at + json_len));
+  const std::uint32_t total = std::uint32_t(out.size());
+  for (int i = 0; i < 4; ++i) out[std::size_t(8 + i)] = char((total >> (8 * i)) & 0xff);
+  return out;
+}
+
 }  // namespace
+
+int GltfAsset::instance_of(std::uint32_t v) const {
+  for (std::size_t i = 0; i < instances.size(); ++i)
+    if (v >= instances[i].first_vertex && v - instances[i].first_vertex < instances[i].vertex_count) return int(i);
+  return -1;
+}
 
 GltfAsset read_gltf(const std::filesystem::path& path) {
   const std::string bytes = detail::read_whole_file(path);
@@ -564,27 +319,35 @@ GltfAsset parse_gltf(std::string_view bytes, const std::string& file, const std:
                      bool expect_glb) {
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   std::string where_json;
+  std::size_t json_at = 0, json_len = bytes.size();
   if (binary) {
-    auto [at, len] = check_glb(bytes, file);
-    check_json(bytes.substr(at, len), file, at, true);
-    where_json = "JSON chunk at " + at_byte(at);
+    std::tie(json_at, json_len) = check_glb(bytes, file);
+    check_json(bytes.substr(json_at, json_len), file, json_at, true);
+    where_json = "JSON chunk at " + at_byte(json_at);
   } else {
     if (expect_glb) throw InputError(file, at_byte(0), "not a GLB file (magic is not 'glTF')");
     check_json(bytes, file, 0, false);
     where_json = "JSON";
   }
+  // Extensions are checked before tinygltf sees the file (it fails on some with messages that
+  // do not name them); Draco primitives lose their "indices" for it (see DracoPrimitive).
+  detail::DracoPrimitives draco;
+  const std::string patched_json = prepare_json(bytes.substr(json_at, json_len), file, where_json, draco);
+  std::string patched;
+  if (!patched_json.empty()) patched = binary ? rebuild_glb(bytes, json_at, json_len, patched_json) : patched_json;
+  const std::string_view input = patched.empty() ? bytes : std::string_view(patched);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_data_uri_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
-  if (bytes.size() > 0xffffffffull) throw InputError(file, "", "file larger than 4 GiB");
+  if (input.size() > 0xffffffffull) throw InputError(file, "", "file larger than 4 GiB");
   try {
     if (binary)
-      ok = loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                       unsigned(bytes.size()), folder.string());
+      ok = loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(input.data()),
+                                       unsigned(input.size()), folder.string());
     else
-      ok = loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), folder.string());
+      ok = loader.LoadASCIIFromString(&model, &err, &warn, input.data(), unsigned(input.size()), folder.string());
   } catch (const std::exception& e) {
     throw InputError(file, where_json, std::string("glTF could not be loaded: ") + e.what());
   }
@@ -597,25 +360,13 @@ GltfAsset parse_gltf(std::string_view bytes, const std::string& file, const std:
   if (!ok)
     throw InputError(file, where_json, "glTF could not be loaded: " + one_line(err.empty() ? warn : err));
 
-  for (const std::string& ext : model.extensionsRequired)
-    if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform" && ext != "KHR_mesh_quantization")
-      throw InputError(file, where_json, "glTF requires extension '" + ext + "', which is not supported");
   GltfAsset asset;
   if (!warn.empty()) asset.warnings.push_back(one_line(warn));
   if (!err.empty()) asset.warnings.push_back(one_line(err));
-  Reader r{model, file};
+  detail::Reader r{model, file};
   read_nodes(r, asset);
-  // The mesh: the one on the first skinned node, else on the first node with a mesh, else mesh 0.
-  for (int pass = 0; pass < 2 && asset.mesh_node < 0; ++pass)
-    for (std::size_t i = 0; i < asset.nodes.size(); ++i)
-      if (asset.nodes[i].mesh >= 0 && (pass == 1 || asset.nodes[i].skin >= 0)) {
-        asset.mesh_node = int(i);
-        break;
-      }
-  asset.mesh_index = asset.mesh_node >= 0 ? asset.nodes[std::size_t(asset.mesh_node)].mesh : (model.meshes.empty() ? -1 : 0);
-  if (asset.mesh_index < 0) throw InputError(file, where_json, "glTF file has no mesh");
-  merge_mesh(r, asset);
   read_skins(r, asset);
+  detail::read_mesh_instances(r, draco, asset);
   read_animations(r, asset);
   asset.stats.warnings = asset.warnings;
   validate_mesh(asset.mesh, file);
