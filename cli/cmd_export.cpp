@@ -1,17 +1,17 @@
-// `boneless export RIG CLIP -o anim.pc2 | frames_%05d.obj`: the decoded animation as a point
-// cache (PC2, with the rest mesh beside it as anim.obj so a DCC tool can load both) or as an
-// OBJ sequence. Vertex order is the rig mesh's file order throughout.
+// `boneless export RIG CLIP -o anim.usda | anim.mdd | anim.glb | anim.pc2 | frames_%05d.obj`: the
+// decoded animation for DCC tools and engines, the extension picking the format (pipeline/export.h;
+// PC2 and MDD get the rest mesh beside them as .obj). `--keys N` and `--step` shape the glTF
+// morph-target animation. `boneless export GLB --skinned -o truth.pc2|.usda|.glb`: the glTF's own
+// skinning animation sampled at --fps (the accuracy harness's ground truth).
 #include <cstdio>
 #include <memory>
+#include <optional>
 
-#include "cli/command.h"
 #include "cli/clip_options.h"
-#include "pipeline/playback.h"
+#include "cli/command.h"
 #include "cli/progress.h"
 #include "core/error.h"
-#include "meshio/mesh_io.h"
-#include "runtime/frame_output.h"
-#include "runtime/point_cache.h"
+#include "pipeline/export.h"
 
 namespace boneless::cli {
 namespace {
@@ -19,54 +19,61 @@ namespace {
 struct ExportOptions {
   pipeline::PlaybackRequest request;
   std::string output;
+  bool skinned = false;
+  int animation = 0;
+  std::optional<double> fps;
+  std::size_t keys = 0;
+  bool step = false;
 };
 
-Registration reg{{"export", "Export a decoded clip as a PC2 point cache or an OBJ sequence", [](CLI::App& sub) {
+void report(const pipeline::ExportResult& r, const std::string& output) {
+  for (const auto& w : r.warnings) std::fprintf(stderr, "boneless: warning: %s\n", w.c_str());
+  for (const auto& f : r.side_files) std::fprintf(stderr, "wrote %s\n", f.string().c_str());
+  std::fprintf(stderr, "wrote %zu frames (%zu vertices each, %g fps) to %s\n", r.frames, r.vertices, r.fps, output.c_str());
+  if (r.fell_back) std::fprintf(stderr, "boneless: warning: %zu frame(s) kept the last good pose\n", r.fell_back);
+}
+
+Registration reg{{"export", "Export a decoded clip (or a glTF's own skinning) as USD, MDD, glTF, PC2 or OBJ frames",
+                  [](CLI::App& sub) {
                     auto o = std::make_shared<ExportOptions>();
-                    add_clip_options(sub, o->request);
-                    sub.add_option("-o,--output", o->output, "anim.pc2, or frames_%05d.obj")->required();
-                    sub.add_option("--fps", o->request.fps, "resample the clip to this rate");
+                    add_clip_options(sub, o->request);  // RIG CLIP, --frames, --scale, --up, --align-frame, --threads
+                    sub.get_option("clip")->required(false);  // --skinned takes a glTF and no clip
+                    sub.add_option("-o,--output", o->output, "anim.usda | anim.mdd | anim.glb | anim.pc2 | frames_%05d.obj")
+                        ->required();
+                    sub.add_option("--fps", o->fps, "resample the clip to this rate (--skinned: samples per second, default 30)");
+                    sub.add_option("--keys", o->keys, "glTF: this many key frames as morph targets (default: every frame)");
+                    sub.add_flag("--step", o->step, "glTF: STEP interpolation of the weights (default LINEAR)");
+                    sub.add_flag("--skinned", o->skinned, "export the glTF input's own skinning animation");
+                    sub.add_option("--animation", o->animation, "--skinned: which glTF animation (default 0)");
                     return std::function<int()>([o] {
-                      const std::filesystem::path out(o->output);
-                      const bool pc2 = out.extension() == ".pc2";
-                      const bool obj_sequence = out.extension() == ".obj" && o->output.find('%') != std::string::npos;
-                      if (!pc2 && !obj_sequence)
-                        throw InputError(o->output, "", "expected a .pc2 file or an OBJ pattern like frames_%05d.obj");
-                      if (obj_sequence) runtime::expand_frame_pattern(o->output, 0);  // a bad pattern fails now
-                      o->request.upright = false;  // the cache keeps the mesh's own frame
-                      auto source = pipeline::make_clip_source(o->request);
-                      const solver::Rig& rig = source->rig();
-                      Mesh frame_mesh = rig.mesh;
-                      frame_mesh.normals.clear();  // rest normals would be wrong on posed frames
-                      std::unique_ptr<runtime::Pc2Writer> cache;
-                      if (pc2)
-                        cache = std::make_unique<runtime::Pc2Writer>(out, std::uint32_t(rig.mesh.vertex_count()), 0.0f, 1.0f);
                       ProgressBar bar("export");
-                      runtime::SourceFrame frame;
-                      std::size_t fell_back = 0;
-                      for (std::size_t i = 0; i < source->frame_count(); ++i) {
-                        source->produce(i, frame);
-                        if (source->records()[i].fell_back) ++fell_back;
-                        if (cache) {
-                          cache->write_frame(frame.positions);
-                        } else {
-                          frame_mesh.positions = frame.positions;
-                          write_mesh(frame_mesh, runtime::expand_frame_pattern(o->output, i));
-                        }
-                        bar.update(double(i + 1) / double(source->frame_count()));
-                      }
-                      if (cache) {
-                        cache->close();
-                        std::filesystem::path rest = out;
-                        rest.replace_extension(".obj");
-                        Mesh rest_mesh = rig.mesh;
-                        write_mesh(rest_mesh, rest);
-                        std::fprintf(stderr, "\nrest mesh: %s\n", rest.string().c_str());
+                      pipeline::ExportResult result;
+                      if (o->skinned) {
+                        if (!o->request.clip.empty())
+                          throw InputError(o->request.clip.string(), "", "--skinned exports the glTF's own animation: give no clip");
+                        pipeline::SkinnedExportRequest r;
+                        r.gltf = o->request.rig;
+                        r.animation = o->animation;
+                        r.fps = o->fps.value_or(30.0);
+                        r.output = o->output;
+                        r.keys = o->keys;
+                        r.step = o->step;
+                        r.progress = [&](double f) { bar.update(f); };
+                        result = pipeline::export_skinned(r);
+                      } else {
+                        if (o->request.clip.empty())
+                          throw InputError(o->request.rig.string(), "", "export needs a clip (or --skinned with a glTF)");
+                        pipeline::ExportRequest r;
+                        r.playback = o->request;
+                        r.playback.fps = o->fps.value_or(0.0);
+                        r.output = o->output;
+                        r.keys = o->keys;
+                        r.step = o->step;
+                        r.progress = [&](double f) { bar.update(f); };
+                        result = pipeline::export_clip(r);
                       }
                       bar.done();
-                      std::fprintf(stderr, "wrote %zu frames (%zu vertices each) to %s\n", source->frame_count(),
-                                   rig.mesh.vertex_count(), o->output.c_str());
-                      if (fell_back) std::fprintf(stderr, "boneless: warning: %zu frame(s) kept the last good pose\n", fell_back);
+                      report(result, o->output);
                       return kExitOk;
                     });
                   }}};

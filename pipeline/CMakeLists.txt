@@ -4,6 +4,7 @@
 add_library(boneless_pipeline STATIC
   bake.cpp
   clip_source.cpp
+  export.cpp
   demo.cpp
   map_clip.cpp
   playback.cpp)
@@ -12,4 +13,4 @@ target_include_directories(boneless_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless_pipeline
   PUBLIC boneless::core boneless::meshio boneless::mocap_io boneless::solver boneless::runtime boneless::assets boneless::markers
          boneless::preview
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json boneless::eval)

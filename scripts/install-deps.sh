@@ -10,6 +10,7 @@ packages=(
   libx11-dev libxext-dev
   vulkan-tools vulkan-validationlayers xvfb xauth ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev
+  libdraco-dev pybind11-dev python3-dev python3-numpy clang libclang-rt-14-dev blender
 )
 missing=()
 for p in "${packages[@]}"; do
