@@ -12,6 +12,7 @@
 #include <CGAL/Surface_mesh_parameterization/orbifold_shortest_path.h>
 
 #include <list>
+#include <queue>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -39,6 +40,40 @@ struct Embedding {
   std::vector<Eigen::Vector2d> cone_uv;               // every copy of every cone
 };
 
+std::vector<std::pair<std::uint32_t, std::uint32_t>> seam_paths(const Mesh& m, const std::array<std::uint32_t, 4>& cones) {
+  std::vector<std::vector<std::uint32_t>> adj(m.vertex_count());
+  for (const Tri& t : m.triangles)
+    for (int k = 0; k < 3; ++k) adj[t[k]].push_back(t[(k + 1) % 3]);
+  std::vector<std::uint8_t> blocked(m.vertex_count(), 0);
+  for (std::uint32_t c : cones) blocked[c] = 1;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (int k = 0; k + 1 < 4; ++k) {
+    const std::uint32_t from = cones[k], to = cones[k + 1];
+    std::vector<double> d(m.vertex_count(), 1e300);
+    std::vector<std::uint32_t> parent(m.vertex_count(), kInvalidIndex);
+    using Item = std::pair<double, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+    d[from] = 0;
+    q.push({0, from});
+    while (!q.empty()) {
+      auto [dv, v] = q.top();
+      q.pop();
+      if (dv > d[v] || v == to) continue;
+      for (std::uint32_t w : adj[v]) {
+        if (blocked[w] && w != to) continue;
+        const double nd = dv + (m.positions[v] - m.positions[w]).norm();
+        if (nd < d[w]) d[w] = nd, parent[w] = v, q.push({nd, w});
+      }
+    }
+    if (parent[to] == kInvalidIndex) throw std::runtime_error("no simple seam through the cones");
+    for (std::uint32_t v = to; v != from; v = parent[v]) {
+      edges.push_back({parent[v], v});
+      blocked[v] = 1;
+    }
+  }
+  return edges;
+}
+
 Embedding embed(const Mesh& m, const std::array<std::uint32_t, 4>& cones) {
   SM sm;
   std::vector<SM_vertex> vs;
@@ -50,9 +85,10 @@ Embedding embed(const Mesh& m, const std::array<std::uint32_t, 4>& cones) {
   Seam mesh(sm, seam_edges, seam_vertices);
   std::vector<SM_vertex> cone_vds;
   for (std::uint32_t c : cones) cone_vds.push_back(vs[c]);
-  std::list<SM_edge> seam;
-  SMP::compute_shortest_paths_between_cones(sm, cone_vds.begin(), cone_vds.end(), seam);
-  for (SM_edge e : seam) mesh.add_seam(source(e, sm), target(e, sm));
+  // The seam: shortest edge paths cone 0 -> 1 -> 2 -> 3, each avoiding the vertices of the
+  // earlier ones (CGAL's compute_shortest_paths_between_cones lets them overlap, and an
+  // overlapping seam is not the simple cut the parallelogram orbifold needs).
+  for (const auto& [u, v] : seam_paths(m, cones)) mesh.add_seam(vs[u], vs[v]);
   std::unordered_map<vertex_descriptor, SMP::Cone_type> cmap;
   SMP::locate_cones(mesh, cone_vds.begin(), cone_vds.end(), cmap);
   auto uvmap = sm.add_property_map<SM_halfedge, Point_2>("h:uv").first;

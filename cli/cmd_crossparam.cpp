@@ -18,7 +18,7 @@ namespace {
 struct CrossparamOptions {
   std::string a, b, features, output, png, morph_png, report;
   std::uint32_t vts_base = 0;
-  int sweeps = 60, stretch_rounds = 4;
+  int sweeps = 0, stretch_rounds = 8;
   double tolerance = 0.004;
 };
 
@@ -44,8 +44,8 @@ Registration reg{{"crossparam", "cross-parameterize two genus-0 meshes and remes
                                    "picture of a 5-frame linear morph A -> B carrying a texture painted on A");
                     sub.add_option("--report", o->report, "JSON report (seconds per stage, flips, distortion)");
                     sub.add_option("--vts-base", o->vts_base, "first vertex id in .vts files (0; TOSCA's are 1)");
-                    sub.add_option("--smoothing-sweeps", o->sweeps, "smoothing sweeps across patches (default 60)");
-                    sub.add_option("--stretch-rounds", o->stretch_rounds, "stretch reweighting rounds (default 4)");
+                    sub.add_option("--smoothing-sweeps", o->sweeps, "smoothing sweeps across patches (default 0, off)");
+                    sub.add_option("--stretch-rounds", o->stretch_rounds, "stretch reweighting rounds (default 8)");
                     sub.add_option("--tolerance", o->tolerance,
                                    "compatible-mesh tolerance, fraction of B's diagonal (default 0.004)");
                     return std::function<int()>([o] {

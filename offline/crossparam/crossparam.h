@@ -31,15 +31,17 @@ struct FeaturePair {
 
 struct Options {
   // Rounds of stretch reweighting of the patch parameterization (0: plain mean value).
-  int stretch_rounds = 4;
-  // Smoothing across patch boundaries (chapter 3.1.2); 0 sweeps keeps the patch-wise map.
-  int smoothing_sweeps = 60;
+  int stretch_rounds = 8;
+  // Smoothing across patch boundaries (chapter 3.1.2); 0 sweeps keeps the patch-wise map. Off by
+  // default: on the SHREC'07 pairs it made the round trip worse on every pair measured and the
+  // landmark error worse on most (BENCHMARKS.md); --smoothing-sweeps 60 turns it on.
+  int smoothing_sweeps = 0;
   // Rings around each feature that the smoothing leaves in place.
   int smoothing_frozen_rings = 2;
   // Compatible remeshing: split edges until the compatible mesh is within this fraction of the
   // target's bounding-box diagonal (the chapter's epsilon), at most `remesh_rounds` rounds.
   double remesh_tolerance = 0.004;
-  int remesh_rounds = 8;
+  int remesh_rounds = 20;
   bool remesh = true;
   // Layout: paths this much longer than the plain shortest distance count as swirls.
   double swirl_ratio = 3.0;

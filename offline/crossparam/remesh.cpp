@@ -115,13 +115,19 @@ CompatibleMeshes compatible_remesh(const Mesh& a, const Mesh& b, const BaseMap& 
     // Chords: M_st's edge midpoints against the image of A's edge midpoints.
     std::vector<std::uint8_t> marked(s.conn.face_count(), 0);
     bool any = false;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> bad_chords;
     for (std::uint32_t h = 0; h < 3 * s.conn.face_count(); ++h) {
       const std::uint32_t g = s.conn.opposite(h);
       if (g < h) continue;
       const std::uint32_t u = s.conn.from(h), v = s.conn.to(h);
       const double chord = (0.5 * (s.bpos[u] + s.bpos[v]) - s.midpoint_on_b(h)).norm();
       worst = std::max(worst, chord);
-      if (std::max({chord, face_error[h / 3], face_error[g / 3]}) > tol) marked[h / 3] = marked[g / 3] = any = true;
+      if (chord > tol) {
+        bad_chords.push_back({u, v});  // its image bends away: split this very edge
+        any = true;
+      } else if (std::max(face_error[h / 3], face_error[g / 3]) > tol) {
+        marked[h / 3] = marked[g / 3] = any = true;
+      }
     }
     out.error = worst / bounding_box(b.positions).diagonal();
     if (!any || round == options.rounds) break;
@@ -129,6 +135,7 @@ CompatibleMeshes compatible_remesh(const Mesh& a, const Mesh& b, const BaseMap& 
     std::vector<Tri> faces;
     for (std::uint32_t f = 0; f < marked.size(); ++f)
       if (marked[f]) faces.push_back(s.conn.triangle(f));
+    for (const auto& [u, v] : bad_chords) s.bisect(u, v, 0, out.splits);
     for (const Tri& t : faces) {
       const std::uint32_t h = s.conn.find_halfedge(t[0], t[1]);
       if (h == kInvalidIndex || s.conn.to(s.conn.next(h)) != t[2]) continue;  // already split

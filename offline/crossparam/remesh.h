@@ -13,7 +13,7 @@ namespace boneless::crossparam {
 
 struct RemeshOptions {
   double tolerance = 0.004;  // fraction of B's bounding-box diagonal
-  int rounds = 8;
+  int rounds = 20;
 };
 
 struct CompatibleMeshes {
@@ -26,8 +26,9 @@ struct CompatibleMeshes {
 // `to_b[v]` is where input vertex v of A lands on B; `from_b[u]` where vertex u of B lands on A.
 // The error of a round is the larger of (chapter's e(v)) the distance from each vertex of B to
 // where M_st puts the same point, and the distance between the midpoint of each M_st edge and
-// the image of the A edge's midpoint on B. Edges over tolerance are split by longest-edge
-// bisection (the longest edge of the neighbour first), which keeps angles from shrinking.
+// the image of the A edge's midpoint on B. An edge whose chord is over tolerance is split, a
+// triangle holding a B vertex over tolerance loses its longest edge; both by longest-edge
+// bisection (the neighbour's longest edge first), which keeps angles from shrinking.
 CompatibleMeshes compatible_remesh(const Mesh& a, const Mesh& b, const BaseMap& map_a, const BaseMap& map_b,
                                    std::span<const MeshPoint> to_b, std::span<const MeshPoint> from_b,
                                    const RemeshOptions& options);

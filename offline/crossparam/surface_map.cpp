@@ -38,7 +38,23 @@ Vec3d barycentric3(const Vec3d& q, const Vec3d& a, const Vec3d& b, const Vec3d& 
   const Vec3d e0 = b - a, e1 = c - a, d = q - a;
   const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = d.dot(e0), d21 = d.dot(e1);
   const double den = d00 * d11 - d01 * d01;
-  if (!(std::abs(den) > 0)) return Vec3d(1.0 / 3, 1.0 / 3, 1.0 / 3);
+  if (!(std::abs(den) > 1e-12 * d00 * d11)) {
+    // A degenerate (collinear) triangle: weights of q's projection on its longest edge.
+    const Vec3d p[3] = {a, b, c};
+    int k = 0;
+    double longest = -1;
+    for (int i = 0; i < 3; ++i)
+      if ((p[(i + 1) % 3] - p[i]).squaredNorm() > longest) longest = (p[(i + 1) % 3] - p[i]).squaredNorm(), k = i;
+    Vec3d w = Vec3d::Zero();
+    if (!(longest > 0)) {
+      w[0] = 1;
+      return w;
+    }
+    const double t = std::clamp((q - p[k]).dot(p[(k + 1) % 3] - p[k]) / longest, 0.0, 1.0);
+    w[k] = 1 - t;
+    w[(k + 1) % 3] = t;
+    return w;
+  }
   const double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
   return Vec3d(1 - v - w, v, w);
 }

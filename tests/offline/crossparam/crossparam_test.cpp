@@ -115,6 +115,31 @@ TEST_F(CrossparamTest, ReportNamesEveryStage) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
 }
 
+// The smoothing across patch boundaries (off by default) moves vertices between patches and
+// never flips a triangle; features stay where they are.
+TEST(CrossparamSmoothing, MovesVerticesWithoutFlips) {
+  const Mesh a = test::deformed_sphere_a(), b = test::deformed_sphere_b();
+  const auto pairs = test::icosahedron_pairs();
+  Options o;
+  o.remesh = false;
+  o.smoothing_sweeps = 60;
+  const Result r = cross_parameterize(a, b, pairs, o, {"a", "b"});
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GT(r.report.smoothing_moves[s], 0u);
+    EXPECT_EQ(r.report.smoothed[s].flipped, 0u);
+  }
+  for (const FeaturePair& p : pairs) EXPECT_LT((evaluate(b, r.a_to_b[p.a]) - b.positions[p.b]).norm(), 1e-5f);
+  const float diag = bounding_box(a.positions).diagonal();
+  std::size_t close = 0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const Tri& t = b.triangles[r.a_to_b[v].triangle];
+    Vec3f q = Vec3f::Zero();
+    for (int i = 0; i < 3; ++i) q += r.a_to_b[v].w[i] * evaluate(a, r.b_to_a[t[i]]);
+    if ((q - a.positions[v]).norm() < 0.01f * diag) ++close;
+  }
+  EXPECT_GE(double(close), 0.99 * double(a.vertex_count()));
+}
+
 // With four features the base domain is a tetrahedron (the smallest legal layout).
 TEST(CrossparamSmall, FourFeaturesGiveATetrahedron) {
   const Mesh a = test::deformed_sphere_a(), b = test::deformed_sphere_b();
