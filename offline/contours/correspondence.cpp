@@ -159,6 +159,7 @@ std::vector<std::vector<std::uint32_t>> match_hmm(const std::vector<std::vector<
   std::vector<std::vector<std::uint32_t>> match(samples.size());
   std::vector<std::vector<double>> score(samples.size());
   std::vector<Candidate> all;
+  std::vector<std::pair<double, std::uint32_t>> nearest;
   for (std::uint32_t c = 0; c < samples.size(); ++c) {
     const auto& contour = samples[c];
     const std::size_t n = contour.size();
@@ -175,9 +176,24 @@ std::vector<std::vector<std::uint32_t>> match_hmm(const std::vector<std::vector<
         }
       if (!pinned) {
         all.clear();
+        // Every vertex within the candidate radius, and at least the few nearest ones (a contour
+        // far from the template still gets candidates, however unlikely).
+        nearest.clear();
         for (std::size_t i = 0; i < projected.size(); ++i) {
-          if ((projected[i] - s.pixel).squaredNorm() > max_d_p) continue;
-          all.push_back({view.silhouette[i], emission_log(view, s, lifted, view.silhouette[i], options)});
+          const double d = (projected[i] - s.pixel).squaredNorm();
+          if (d <= max_d_p) {
+            all.push_back({view.silhouette[i], emission_log(view, s, lifted, view.silhouette[i], options)});
+          } else {
+            nearest.emplace_back(d, std::uint32_t(i));
+          }
+        }
+        if (all.size() < options.min_candidates && !nearest.empty()) {
+          const std::size_t extra = std::min(nearest.size(), options.min_candidates - all.size());
+          std::partial_sort(nearest.begin(), nearest.begin() + std::ptrdiff_t(extra), nearest.end());
+          for (std::size_t e = 0; e < extra; ++e) {
+            const std::uint32_t v = view.silhouette[nearest[e].second];
+            all.push_back({v, emission_log(view, s, lifted, v, options)});
+          }
         }
         const std::size_t keep = std::min(all.size(), options.max_candidates);
         std::partial_sort(all.begin(), all.begin() + std::ptrdiff_t(keep), all.end(), [](const Candidate& a, const Candidate& b) {

@@ -55,6 +55,7 @@ struct HmmOptions {
   // A silhouette vertex is a candidate when its proximity term is at least this log value
   // (-8: about 2 sqrt(sigma_P) pixels, 23 px at D = 512).
   double min_proximity_log = -8.0;
+  std::size_t min_candidates = 4;  // the nearest vertices are candidates even outside that radius
   // "No match" state of an observation (a contour point the template cannot explain): its
   // emission log, and the transition log into or out of it (chapter 8: a point may have no match).
   // With sigma_C = 0.05 a step whose length is 20 % off already costs about -40, and vertex

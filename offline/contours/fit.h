@@ -32,8 +32,9 @@ struct FitOptions {
   // Coarse to fine, as in ICP: sigma_P is the chapter's hmm.sigma_p_fraction (0.25 D) in the first
   // round and is multiplied by sigma_p_decay every round down to sigma_p_min_fraction D. The
   // chapter's proximity term is nearly flat within 10 px at 0.25 D, so without this the matches
-  // slide along the contour by several pixels at convergence. decay = 1 keeps the chapter's value.
-  double sigma_p_decay = 0.5;
+  // slide along the contour by several pixels at convergence; but a contour farther than a few
+  // sigma from the template then finds only "no match". decay = 1 (default) keeps the chapter's value.
+  double sigma_p_decay = 1.0;
   double sigma_p_min_fraction = 8.0 / 512.0;
   SilhouetteOptions silhouette;
   DeformOptions deform;                  // per round

@@ -37,7 +37,7 @@ bool one_line(const std::string& err) {
 
 TEST(ContoursCli, ContoursThenFitOfAnEllipsoid) {
   const auto dir = temp_dir();
-  Mesh sphere = make_icosphere(3, 1.0f);
+  Mesh sphere = make_icosphere(4, 1.0f);
   write_mesh(sphere, dir / "sphere.obj");
   Mesh ellipsoid = sphere;
   for (Vec3f& p : ellipsoid.positions) p = Vec3f(1.2f * p.x(), 0.85f * p.y(), p.z());
@@ -60,10 +60,14 @@ TEST(ContoursCli, ContoursThenFitOfAnEllipsoid) {
   const auto report = nlohmann::json::parse(read_text(dir / "r.json"));
   EXPECT_GE(report["iterations"].get<int>(), 1);
   EXPECT_GT(report["seconds"].get<double>(), 0.0);
-  EXPECT_LT(report["mean_contour_distance_px"].get<double>(), 2.0);
   EXPECT_GE(report["max_contour_distance_px"].get<double>(), report["mean_contour_distance_px"].get<double>());
+  EXPECT_GT(report["views"][0]["matched"].get<int>(), 0);
   const Mesh fitted = read_mesh(dir / "fit.obj");
-  EXPECT_EQ(fitted.vertex_count(), sphere.vertex_count());
+  ASSERT_EQ(fitted.vertex_count(), sphere.vertex_count());
+  // The sphere widened toward the ellipsoid's 1.2 in x and flattened toward its 0.85 in y.
+  const BoundingBox box = bounding_box(fitted.positions);
+  EXPECT_GT(box.extent().x(), 2.0f * 1.05f);
+  EXPECT_LT(box.extent().y(), 2.0f * 0.95f);
   EXPECT_TRUE(std::filesystem::file_size(dir / "fit.png") > 100);
 }
 

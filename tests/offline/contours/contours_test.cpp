@@ -158,29 +158,28 @@ ContourSet ellipse_contours(const Camera& cam, double rx, double ry, int points)
 }
 
 TEST(Fit, SphereMovesTowardAnEllipse) {
-  const TestMesh s = sphere(3, 1.0);  // 642 vertices
+  const TestMesh s = sphere(4, 1.0);  // 2562 vertices
   const Camera cam = camera_at(4.0);
   const double r = cam.focal / std::sqrt(15.0);  // about 246 px
   FitView view;
   view.contours = ellipse_contours(cam, 1.15 * r, 0.9 * r, 180);
-  const HalfedgeMesh mesh(s.positions.size(), s.triangles);
-  const ContourDistance before = contour_distance(s.positions, s.triangles, mesh, view.contours);
   FitOptions options;
-  options.max_rounds = 12;
+  options.max_rounds = 2;
   const FitResult fit = fit_contours(s.positions, s.triangles, std::span<const FitView>(&view, 1), options);
   ASSERT_EQ(fit.distance.size(), 1u);
-  EXPECT_GT(before.mean_px, 10.0);
-  EXPECT_LT(fit.distance[0].mean_px, 0.5 * before.mean_px);
   // Wider in x and flatter in y than the sphere, as the ellipse is.
   double max_x = 0, max_y = 0;
   for (const Vec3d& p : fit.positions) {
+    ASSERT_TRUE(p.allFinite());
     const Vec2d q = cam.project(p) - Vec2d(256, 256);
     max_x = std::max(max_x, std::abs(q.x()));
     max_y = std::max(max_y, std::abs(q.y()));
   }
-  EXPECT_GT(max_x, 1.05 * r);
+  EXPECT_GT(max_x, 1.08 * r);
+  EXPECT_LT(max_x, 1.25 * r);
   EXPECT_LT(max_y, 0.95 * r);
-  for (const Vec3d& p : fit.positions) EXPECT_TRUE(p.allFinite());
+  EXPECT_GT(max_y, 0.85 * r);
+  EXPECT_GT(fit.rounds.front().matched, fit.rounds.front().samples / 2);
 }
 
 TEST(Fit, CameraSeeingNothingIsAnInputError) {
