@@ -19,11 +19,13 @@ add_executable(boneless
   cmd_map.cpp
   cmd_markers.cpp
   cmd_play.cpp
-  cmd_render.cpp)
+  cmd_render.cpp
+  cmd_segment.cpp)
 target_include_directories(boneless PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless PRIVATE
   boneless::core boneless::meshio boneless::assets boneless::mocap_io boneless::solver boneless::runtime
   boneless::markers boneless::crossparam boneless::preview boneless::eval boneless::pipeline
   boneless::pyramid
   boneless::contours
+  boneless::shuffler
   CLI11::CLI11 nlohmann_json::nlohmann_json)
