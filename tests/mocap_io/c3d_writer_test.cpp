@@ -1,6 +1,9 @@
 // C3D writer + reader round trips: every processor x storage, the reader's quirk paths, and a
-// clip with more than 65535 frames and more than 255 points.
+// clip with more than 65535 frames and more than 255 points; and the writer's bytes decoded from
+// the specification alone, without our reader.
 #include <gtest/gtest.h>
+
+#include <cstring>
 
 #include "core/error.h"
 #include "mocap_io/c3d_reader.h"
@@ -154,6 +157,114 @@ TEST(C3dWriter, FailedWriteLeavesExistingFileUntouched) {
   EXPECT_EQ(std::filesystem::file_size(path), size);
   C3dReader r(path);
   EXPECT_EQ(r.info().frames, 3);
+}
+
+// The writer's bytes decoded here from the C3D specification alone (Motion Lab Systems, "The
+// C3D File Format User Guide"), without C3dReader: header words (1-based, 16-bit little-endian
+// for Intel): 1 = parameter block | 0x50 << 8, 2 = points, 3 = analog words per frame,
+// 4 / 5 = first / last frame, 7-8 = scale (float; negative: float storage), 9 = DATA_START
+// block, 11-12 = rate (float). Parameter section, first block: byte 3 = block count, byte 4 =
+// processor (84 Intel). Then records: name length (signed), group id (negative: a group), name,
+// offset to the next record (u16), and for parameters type (-1 char), dimension count,
+// dimensions, data. Point data at (DATA_START - 1) * 512: per frame and point x, y, z and a
+// residual word, as floats (float storage) or int16 times |scale| (integer storage); a negative
+// residual marks an invalid point.
+struct RawC3d {
+  const std::vector<std::uint8_t>& b;
+  std::uint16_t u16(std::size_t at) const { return std::uint16_t(b.at(at) | (b.at(at + 1) << 8)); }
+  std::int16_t i16(std::size_t at) const { return std::int16_t(u16(at)); }
+  float f32(std::size_t at) const {
+    const std::uint32_t u = std::uint32_t(b.at(at)) | std::uint32_t(b.at(at + 1)) << 8 | std::uint32_t(b.at(at + 2)) << 16 |
+                            std::uint32_t(b.at(at + 3)) << 24;
+    float f;
+    std::memcpy(&f, &u, 4);
+    return f;
+  }
+  std::uint16_t word(int w) const { return u16(std::size_t(2 * (w - 1))); }  // header word, 1-based
+  // POINT:LABELS, read from the parameter records.
+  std::vector<std::string> point_labels() const {
+    std::size_t at = std::size_t(b.at(0) - 1) * 512 + 4;
+    std::int8_t point_group = 0;
+    std::vector<std::pair<std::size_t, std::int8_t>> params;  // record start, group id
+    for (;;) {
+      const int len = std::abs(std::int8_t(b.at(at)));
+      const std::int8_t id = std::int8_t(b.at(at + 1));
+      if (len == 0) break;
+      const std::string name(b.begin() + long(at + 2), b.begin() + long(at + 2 + std::size_t(len)));
+      if (id < 0 && name == "POINT") point_group = std::int8_t(-id);
+      if (id > 0 && name == "LABELS") params.push_back({at, id});
+      const std::uint16_t next = u16(at + 2 + std::size_t(len));
+      if (next == 0) break;
+      at += 2 + std::size_t(len) + next;
+    }
+    for (const auto& [start, id] : params) {
+      if (id != point_group) continue;
+      const std::size_t len = std::size_t(std::abs(std::int8_t(b.at(start))));
+      std::size_t p = start + 2 + len + 2;
+      EXPECT_EQ(std::int8_t(b.at(p)), -1) << "LABELS is a char array";
+      const int dims = b.at(p + 1);
+      EXPECT_EQ(dims, 2);
+      const std::size_t width = b.at(p + 2), count = b.at(p + 3);
+      p += 2 + std::size_t(dims);
+      std::vector<std::string> out;
+      for (std::size_t k = 0; k < count; ++k) {
+        std::string s(b.begin() + long(p + k * width), b.begin() + long(p + (k + 1) * width));
+        s.erase(s.find_last_not_of(std::string(" \0", 2)) + 1);
+        out.push_back(s);
+      }
+      return out;
+    }
+    return {};
+  }
+};
+
+TEST(C3dWriter, BytesFollowTheSpecificationWithoutOurReader) {
+  for (auto storage : {C3dStorage::kFloat, C3dStorage::kInteger}) {
+    SCOPED_TRACE(to_string(storage));
+    C3dWriteSpec s;
+    s.storage = storage;
+    s.scale = 0.05;
+    s.rate = 120;
+    s.first_frame = 17;
+    s.labels = {"LFHD", "RFHD", "C7", "T10", "STRN"};
+    const std::int64_t frames = 9;
+    const auto bytes = write_c3d_bytes(s, frames, generated_source(s));
+    const RawC3d c{bytes};
+    EXPECT_EQ(c.word(1) >> 8, 0x50);
+    EXPECT_EQ(c.word(1) & 0xff, 2);  // parameter block
+    EXPECT_EQ(c.word(2), 5);
+    EXPECT_EQ(c.word(3), 0);
+    EXPECT_EQ(c.word(4), 17);
+    EXPECT_EQ(c.word(5), 17 + frames - 1);
+    const float scale = c.f32(12);
+    if (storage == C3dStorage::kFloat)
+      EXPECT_LT(scale, 0.0f);
+    else
+      EXPECT_NEAR(scale, 0.05f, 1e-7f);
+    EXPECT_NEAR(c.f32(20), 120.0f, 1e-4f);
+    EXPECT_EQ(bytes.at(512 + 3), 84);  // Intel
+    EXPECT_EQ(c.point_labels(), s.labels);
+    const std::size_t data = std::size_t(c.word(9) - 1) * 512;
+    const std::size_t word = storage == C3dStorage::kFloat ? 4 : 2;
+    ASSERT_GE(bytes.size(), data + std::size_t(frames) * 5 * 4 * word);
+    for (std::int64_t k = 0; k < frames; ++k)
+      for (std::size_t p = 0; p < 5; ++p) {
+        const std::size_t at = data + (std::size_t(k) * 5 + p) * 4 * word;
+        Vec3f xyz;
+        float residual;
+        if (storage == C3dStorage::kFloat) {
+          for (int i = 0; i < 3; ++i) xyz[i] = c.f32(at + 4 * std::size_t(i));
+          residual = c.f32(at + 12);
+        } else {
+          for (int i = 0; i < 3; ++i) xyz[i] = float(c.i16(at + 2 * std::size_t(i))) * std::abs(scale);
+          residual = float(c.i16(at + 6));
+        }
+        EXPECT_EQ(residual < 0, invalid_at(k, p)) << "frame " << k << " point " << p;
+        if (residual >= 0)
+          EXPECT_LE((xyz - point_at(k, p)).cwiseAbs().maxCoeff(), storage == C3dStorage::kFloat ? 1e-4f : 0.0251f)
+              << "frame " << k << " point " << p;
+      }
+  }
 }
 
 }  // namespace
