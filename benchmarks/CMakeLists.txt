@@ -15,6 +15,7 @@ boneless_benchmark(solver boneless::solver boneless::meshio boneless::assets bon
 boneless_benchmark(runtime boneless::runtime boneless::assets)
 boneless_benchmark(pyramid boneless::pyramid boneless::eval boneless::markers boneless::solver boneless::meshio)
 boneless_benchmark(contours boneless::contours boneless::assets)
+boneless_benchmark(shuffler boneless::shuffler boneless::assets boneless::meshio)
 add_executable(contours_table contours_table.cpp)  # the table of issue 21 (BENCHMARKS.md)
 target_link_libraries(contours_table PRIVATE boneless::contours boneless::meshio)
 target_include_directories(contours_table PRIVATE ${PROJECT_SOURCE_DIR})
