@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "solver/internal/arap.h"
 
 namespace boneless::solver {
 namespace {
@@ -51,7 +52,18 @@ Decoder::Decoder(std::shared_ptr<const Rig> rig, DecoderSettings settings)
   BONELESS_ASSERT(rig_ != nullptr, "decoder needs a rig");
   if (settings_.threads != 1) pool_ = std::make_unique<ThreadPool>(settings_.threads);
   const Hierarchy& h = rig_->hierarchy;
-  gn_ = std::make_unique<GaussNewtonSolver>(h.opt, h.markers, h.vertex_count);
+  if (settings_.energy == ShapeEnergy::kArap) {
+    arap_ = std::make_unique<ArapSolver>(arap_graph_from_rings(rig_->welded_positions, h.opt), h.markers, h.vertex_count);
+    arap_->set_robust_misfit(std::max(0.0, settings_.soft_misfit) * rig_->diagonal);
+    if (arap_full_iterations() > 0) {
+      std::vector<std::uint32_t> all(h.vertex_count);
+      for (std::uint32_t v = 0; v < h.vertex_count; ++v) all[v] = v;
+      arap_full_ = std::make_unique<ArapSolver>(arap_graph_from_triangles(rig_->welded_positions, all, rig_->welded_triangles),
+                                                h.markers, h.vertex_count);
+    }
+  } else {
+    gn_ = std::make_unique<GaussNewtonSolver>(h.opt, h.markers, h.vertex_count);
+  }
   fixed_.assign(rig_->marker_count(), 1);
   // Free base vertices follow the rigid fit of their nearest markers (rest distance).
   for (std::uint32_t v : h.base) {
@@ -71,6 +83,7 @@ Decoder::~Decoder() = default;
 
 int Decoder::relax_sweeps() const {
   if (settings_.relax_sweeps >= 0) return settings_.relax_sweeps;
+  if (arap_full_iterations() > 0) return 0;  // ARAP at full resolution instead of G sweeps
   const double n = std::max(1.0, double(rig_->hierarchy.vertex_count));
   return std::clamp(int(kRelaxBudget / n), 2, kMaxRelaxSweeps);
 }
@@ -81,7 +94,23 @@ int Decoder::gauss_newton_steps() const {
   return std::clamp(int(kGaussNewtonBudget / n), 3, 30);
 }
 
+int Decoder::arap_iterations() const {
+  if (settings_.arap_iterations >= 0) return settings_.arap_iterations;
+  const double n = std::max(1.0, double(rig_->hierarchy.opt.vertices.size()));
+  return std::clamp(int(kArapBudget / n), 3, 20);
+}
+
+int Decoder::arap_full_iterations() const {
+  if (settings_.energy != ShapeEnergy::kArap) return 0;
+  if (settings_.arap_full_iterations >= 0) return settings_.arap_full_iterations;
+  const std::size_t n = rig_->hierarchy.vertex_count;
+  if (n > kArapFullMaxVertices) return 0;
+  return std::clamp(int(kArapFullBudget / double(std::max<std::size_t>(n, 1))), 2, 16);
+}
+
 void Decoder::reset() {
+  if (arap_) arap_->reset_rotations(), arap_->set_compliance({});
+  if (arap_full_) arap_full_->reset_rotations();
   x_ = rig_->welded_positions;
   last_good_ = x_;
   out_ = rig_->mesh.positions;
@@ -118,6 +147,39 @@ void Decoder::fall_back(const std::string& reason) {
   for (std::size_t i = 0; i < map.size(); ++i) out_[i] = x_[map[i]].cast<float>();
   report_.fell_back = true;
   report_.reason = reason;
+}
+
+bool Decoder::optimise_arap(const Mat3d& dr, const Vec3d& dt, std::span<const Vec3d> goal) {
+  // Start from the coarse replay, or from the previous pose moved by the change of the markers'
+  // rigid fit, whichever has the lower ARAP energy (the rotations carried along with it).
+  const Hierarchy& h = rig_->hierarchy;
+  const double norm = 1.0 / (rig_->diagonal * rig_->diagonal);
+  report_.energy_opt_initial = energy(h.opt, x_, pool_.get()) * norm;
+  if (settings_.warm_start && have_previous_) {
+    trial_.resize(x_.size());
+    for (std::uint32_t v : h.opt.vertices) trial_[v] = dr * last_good_[v] + dt;
+    for (std::size_t k = 0, j = 0; k < fixed_.size(); ++k)
+      if (fixed_[k]) trial_[h.markers[k]] = goal[j++];
+    const double e_warm = arap_->energy(trial_, pool_.get());
+    const std::vector<Eigen::Quaterniond> warm(arap_->rotations().begin(), arap_->rotations().end());
+    const double e_cold = arap_->energy(x_, pool_.get());
+    if (std::isfinite(e_warm) && e_warm < e_cold) {
+      for (std::uint32_t v : h.opt.vertices) x_[v] = trial_[v];
+      arap_->set_rotations(warm);
+      report_.warm_started = true;
+    }
+  }
+  const ArapStats st = arap_->solve(x_, fixed_, arap_iterations(), pool_.get());
+  if (!st.finite) return false;
+  report_.iterations = st.iterations;
+  report_.energy_opt = energy(h.opt, x_, pool_.get()) * norm;
+  report_.marker_miss.assign(fixed_.size(), 0.0f);
+  for (std::size_t k = 0, j = 0; k < fixed_.size(); ++k) {
+    if (!fixed_[k]) continue;
+    report_.marker_miss[k] = float((x_[h.markers[k]] - goal[j++]).norm());
+    if (arap_->compliance()[k] > 0) ++report_.markers_soft;
+  }
+  return true;
 }
 
 const EncodedSet& Decoder::full_encoding() {
@@ -367,40 +429,68 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
 
     t_stage = Clock::now();
     const double norm = 1.0 / (rig.diagonal * rig.diagonal);
-    double g_start = gn_->energy(x_, pool_.get());
-    if (settings_.warm_start && have_previous_) {
-      trial_.resize(x_.size());  // the optimisation level's energy reads its own vertices only
-      // The previous pose, moved by the change of the markers' rigid fit since then.
-      const Mat3d dr = r * prev_r_.transpose();
-      const Vec3d dt = t - dr * prev_t_;
-      for (std::uint32_t v : h.opt.vertices) trial_[v] = dr * last_good_[v] + dt;
-      for (std::size_t k = 0, j = 0; k < nm; ++k)
-        if (fixed_[k]) trial_[h.markers[k]] = goal[j++];
-      const double g_warm = gn_->energy(trial_, pool_.get());
-      if (std::isfinite(g_warm) && g_warm < g_start) {
-        for (std::uint32_t v : h.opt.vertices) x_[v] = trial_[v];
-        g_start = g_warm;
-        report_.warm_started = true;
+    const Mat3d dr = r * prev_r_.transpose();
+    const Vec3d dt = t - dr * prev_t_;
+    if (arap_) {
+      // Rotations: last frame's moved by the frame's rigid change, or on a first frame the
+      // markers' rigid fit (so a rigid motion is exact from the first frame).
+      if (have_previous_) {
+        arap_->rotate_rotations(dr);
+        if (arap_full_) arap_full_->rotate_rotations(dr);
+      } else {
+        arap_->reset_rotations(r);
+        if (arap_full_) arap_full_->reset_rotations(r);
       }
-    }
-    GaussNewtonOptions gopt = settings_.gauss_newton;
-    gopt.initial_energy = g_start;
-    gopt.max_iterations = gauss_newton_steps();
-    gopt.absolute_tolerance = std::max(gopt.absolute_tolerance, 1e-14 / norm);
-    const GaussNewtonStats stats = gn_->solve(x_, fixed_, gopt, pool_.get());
-    report_.energy_opt_initial = stats.initial_energy * norm;
-    report_.energy_opt = stats.final_energy * norm;
-    report_.iterations = stats.iterations;
-    report_.line_search_steps = stats.line_search_steps;
-    report_.ms_optimise = ms_since(t_stage);
-    if (!stats.finite) {
-      fall_back("Gauss-Newton produced a non-finite value");
-      report_.ms_total = ms_since(t_start);
-      return report_;
+      if (!optimise_arap(dr, dt, goal)) {
+        report_.ms_optimise = ms_since(t_stage);
+        fall_back("ARAP produced a non-finite value");
+        report_.ms_total = ms_since(t_start);
+        return report_;
+      }
+      report_.ms_optimise = ms_since(t_stage);
+    } else {
+      double g_start = gn_->energy(x_, pool_.get());
+      if (settings_.warm_start && have_previous_) {
+        trial_.resize(x_.size());  // the optimisation level's energy reads its own vertices only
+        // The previous pose, moved by the change of the markers' rigid fit since then.
+        for (std::uint32_t v : h.opt.vertices) trial_[v] = dr * last_good_[v] + dt;
+        for (std::size_t k = 0, j = 0; k < nm; ++k)
+          if (fixed_[k]) trial_[h.markers[k]] = goal[j++];
+        const double g_warm = gn_->energy(trial_, pool_.get());
+        if (std::isfinite(g_warm) && g_warm < g_start) {
+          for (std::uint32_t v : h.opt.vertices) x_[v] = trial_[v];
+          g_start = g_warm;
+          report_.warm_started = true;
+        }
+      }
+      GaussNewtonOptions gopt = settings_.gauss_newton;
+      gopt.initial_energy = g_start;
+      gopt.max_iterations = gauss_newton_steps();
+      gopt.absolute_tolerance = std::max(gopt.absolute_tolerance, 1e-14 / norm);
+      const GaussNewtonStats stats = gn_->solve(x_, fixed_, gopt, pool_.get());
+      report_.energy_opt_initial = stats.initial_energy * norm;
+      report_.energy_opt = stats.final_energy * norm;
+      report_.iterations = stats.iterations;
+      report_.line_search_steps = stats.line_search_steps;
+      report_.ms_optimise = ms_since(t_stage);
+      if (!stats.finite) {
+        fall_back("Gauss-Newton produced a non-finite value");
+        report_.ms_total = ms_since(t_start);
+        return report_;
+      }
     }
 
     t_stage = Clock::now();
     for (std::size_t l = h.opt_level; l-- > 0;) replay(h.levels[l]);
+    if (arap_full_) {
+      const ArapStats st = arap_full_->solve(x_, fixed_, arap_full_iterations(), pool_.get());
+      if (!st.finite) {
+        fall_back("ARAP produced a non-finite value");
+        report_.ms_total = ms_since(t_start);
+        return report_;
+      }
+      report_.full_iterations = st.iterations;
+    }
     if (relax_sweeps() > 0) {
       vertex_fixed_.assign(h.vertex_count, 0);
       for (std::size_t k = 0; k < nm; ++k) vertex_fixed_[h.markers[k]] = fixed_[k];

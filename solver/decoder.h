@@ -20,8 +20,33 @@ class ThreadPool;
 
 namespace boneless::solver {
 
+class ArapSolver;
+
+// The energy the optimisation level and the full-resolution pass minimise (issue 15).
+// - kArap: as-rigid-as-possible at the optimisation level (factored once, rotations
+//   fitted per iteration, warm-started), the mean-value encoding replayed to full resolution
+//   for the detail, then ARAP iterations at full resolution (a factored global solve on meshes
+//   up to kArapFullMaxVertices; above that the G sweeps below). Rotation-aware: it does not fold
+//   where eq. 6.3's G has folds in its own minimum (the camel edit, CMU 85_02).
+// - kMeanValue (still the default, until the tests calibrated on it are moved over): eq. 6.3's G
+//   by Gauss-Newton at the optimisation level and G sweeps at full resolution (the chapter as
+//   written; sessions 1-6).
+enum class ShapeEnergy : std::uint8_t { kArap, kMeanValue };
+
 struct DecoderSettings {
   unsigned threads = 1;  // total threads, the caller included (1 = no pool)
+  ShapeEnergy energy = ShapeEnergy::kMeanValue;
+  // kArap: local-global iterations at the optimisation level per frame (< 0: a budget of
+  // kArapBudget vertex steps, 3 to 20) and at full resolution (< 0: kArapFullBudget vertex steps,
+  // 2 to 16, on meshes up to kArapFullMaxVertices; 0: none).
+  int arap_iterations = -1;
+  int arap_full_iterations = -1;
+  // kArap: robust markers. A held marker whose target sits farther than this (fraction of the
+  // bounding-box diagonal) from where its neighbours at the optimisation level would put it
+  // pulls no harder than that (a Huber penalty; see ArapSolver::set_robust_misfit), so a target
+  // the character cannot reach (another person's proportions, a marker off the skin) does not
+  // stretch it. The report lists such markers. 0: every valid marker held exactly.
+  double soft_misfit = 0.0;
   // max_iterations < 0: a fixed budget of kGaussNewtonBudget optimisation-level vertex steps
   // per frame, at least 3 and at most 30 steps: 3 from about 45K vertices up (the cost of a step
   // grows with the level), up to 30 on small characters, where the fixed-Hessian steps converge
@@ -46,16 +71,22 @@ struct DecoderSettings {
 inline constexpr double kRelaxBudget = 120000.0;
 inline constexpr int kMaxRelaxSweeps = 32;
 inline constexpr double kGaussNewtonBudget = 4800.0;
+inline constexpr double kArapBudget = 9000.0;
+inline constexpr double kArapFullBudget = 20000.0;
+inline constexpr std::size_t kArapFullMaxVertices = 40000;
 
 struct FrameReport {
   double energy = -1.0;             // G / diagonal^2 at full resolution; -1 when not computed
   double energy_opt = 0.0;          // G / diagonal^2 at the optimisation level after Gauss-Newton
-  double energy_opt_initial = 0.0;  // same, before Gauss-Newton
-  int iterations = 0;               // accepted Gauss-Newton steps
+  double energy_opt_initial = 0.0;  // same, before Gauss-Newton (or ARAP)
+  int iterations = 0;               // accepted Gauss-Newton steps, or ARAP iterations at the optimisation level
+  int full_iterations = 0;          // ARAP iterations at full resolution
   int line_search_steps = 0;
   double ms_place = 0, ms_coarse = 0, ms_optimise = 0, ms_fine = 0, ms_energy = 0, ms_total = 0;
   std::uint32_t markers_fixed = 0;  // markers held at their targets this frame
   std::uint32_t markers_free = 0;   // markers invalid or non-finite, solved as free vertices
+  std::uint32_t markers_soft = 0;   // held markers that gave way (soft_misfit): their targets were not met
+  std::vector<float> marker_miss;   // per marker: distance of its vertex from its target (0 when free)
   bool warm_started = false;        // the previous pose was the better start
   bool fell_back = false;           // the solve failed; positions are the last good pose
   std::string reason;               // why it fell back
@@ -94,6 +125,9 @@ class Decoder {
   void replay(const EncodedSet& level);
   int relax_sweeps() const;         // the sweeps this decoder runs (settings or the budget)
   int gauss_newton_steps() const;   // the most Gauss-Newton steps per frame (settings or the budget)
+  int arap_iterations() const;
+  int arap_full_iterations() const;
+  bool optimise_arap(const Mat3d& dr, const Vec3d& dt, std::span<const Vec3d> goal);
   void run_split(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
   void relax(int sweeps);
   void build_marker_neighbourhoods();
@@ -105,6 +139,7 @@ class Decoder {
   DecoderSettings settings_;
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<GaussNewtonSolver> gn_;
+  std::unique_ptr<ArapSolver> arap_, arap_full_;  // kArap: optimisation level, full resolution
   std::unique_ptr<EncodedSet> full_;
   std::vector<float> relax_weight_;  // per full-resolution entry: 1 / max(1, sensitivity)
   struct RelaxSet {
