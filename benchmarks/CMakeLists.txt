@@ -25,3 +25,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/pyramid_pose_table.cmake)
 # CGAL baselines (benchmark-only dependency, GPL; skipped when CGAL is missing).
 include(${CMAKE_CURRENT_SOURCE_DIR}/arap.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/crossparam.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/shuffler.cmake)
