@@ -73,9 +73,9 @@ TEST(Playback, ExportedPointCacheIsWhatTheDecoderProduces) {
   ASSERT_EQ(cache.frames.size(), 24u);
   EXPECT_TRUE(std::filesystem::exists(s.dir / "anim.obj"));
 
-  cli::ClipSourceOptions options;
+  pipeline::ClipSourceOptions options;
   options.decoder.threads = 1;
-  cli::ClipSource source(std::make_shared<const solver::Rig>(solver::load_rig(s.rig)), s.clip, options);
+  pipeline::ClipSource source(std::make_shared<const solver::Rig>(solver::load_rig(s.rig)), s.clip, options);
   ASSERT_EQ(source.frame_count(), 24u);
   runtime::SourceFrame frame;
   for (std::size_t i = 0; i < source.frame_count(); ++i) {
@@ -96,13 +96,13 @@ TEST(Playback, ExportedPointCacheIsWhatTheDecoderProduces) {
 TEST(Playback, FrameLabelNamesTheClipFrame) {
   const Scene& s = scene();
   auto rig = std::make_shared<const solver::Rig>(solver::load_rig(s.rig));
-  cli::ClipSourceOptions whole, range, halved;
+  pipeline::ClipSourceOptions whole, range, halved;
   whole.decoder.threads = range.decoder.threads = halved.decoder.threads = 1;
   range.first_frame = 5;
   halved.output_fps = 30;  // the clip is 60 Hz
-  EXPECT_EQ(cli::ClipSource(rig, s.clip, whole).frame_label(3), "");
-  EXPECT_EQ(cli::ClipSource(rig, s.clip, range).frame_label(3), "clip frame 8");
-  EXPECT_EQ(cli::ClipSource(rig, s.clip, halved).frame_label(3), "clip frame 6");
+  EXPECT_EQ(pipeline::ClipSource(rig, s.clip, whole).frame_label(3), "");
+  EXPECT_EQ(pipeline::ClipSource(rig, s.clip, range).frame_label(3), "clip frame 8");
+  EXPECT_EQ(pipeline::ClipSource(rig, s.clip, halved).frame_label(3), "clip frame 6");
 }
 
 TEST(Playback, ZUpCharacterIsShownUprightAndExportedInItsOwnFrame) {
@@ -118,10 +118,10 @@ TEST(Playback, ZUpCharacterIsShownUprightAndExportedInItsOwnFrame) {
     BoundingBox b = bounding_box(p);
     return Vec3f(b.max - b.min);
   };
-  cli::ClipSourceOptions shown, exported;
+  pipeline::ClipSourceOptions shown, exported;
   shown.decoder.threads = exported.decoder.threads = 1;
   exported.upright = false;
-  cli::ClipSource a(rig, s.clip, shown), b(rig, s.clip, exported);
+  pipeline::ClipSource a(rig, s.clip, shown), b(rig, s.clip, exported);
   EXPECT_TRUE(b.output_rotation().isIdentity());
   runtime::SourceFrame fa, fb;
   a.produce(5, fa);
