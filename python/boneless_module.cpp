@@ -6,8 +6,9 @@
 //   boneless.read_c3d(path) / read_bvh(path) -> (labels, points float32[F, N, 3], valid bool[F, N], rate)
 //   boneless.read_mesh(path) -> (positions float32[V, 3], triangles uint32[T, 3])
 //   boneless.bake(mesh_path, markers: {name: vertex} | marker-map path, opt_fraction=0.03) -> Rig
-//   boneless.Clip(rig_path, clip_path, fps=0, frames="A:B", threads=0): the retargeted, decoded clip as `boneless export`
-//       plays it: frame_count, rate, targets(i) -> (float32[M, 3], bool[M]), positions(i)
+//   boneless.Clip(rig_path, clip_path, fps=0, frames="A:B", threads=0): the retargeted, decoded clip as
+//       `boneless export` plays it: frame_count, rate, targets(i) -> (float32[M, 3], bool[M]) (frames
+//       whose markers are all valid), positions(i)
 //   boneless.export(rig_path, clip_path, output, fps=0, keys=0, step=False) -> frames written
 // Errors raise boneless.InputError with the same one-line message the CLI prints.
 #include <pybind11/numpy.h>
@@ -124,16 +125,23 @@ class PyClip {
     request.fps = fps;
     request.frames = frames;
     request.threads = threads;
+    clip_ = clip.string();
     request.upright = false;  // model space, as `boneless export` writes it
     source_ = pipeline::make_clip_source(request);
   }
   std::size_t frame_count() const { return source_->frame_count(); }
   double rate() const { return source_->frame_rate(); }
+  // The frame's marker targets as the decoder received them. The clip source hands out the held
+  // (valid) targets only, so a frame with an invalid marker cannot say which is which: refused.
   py::tuple targets(std::size_t i) {
     produce(i);
-    py::array_t<bool> valid(py::ssize_t(source_->last_valid().size()));
-    for (std::size_t k = 0; k < source_->last_valid().size(); ++k) valid.mutable_data()[k] = source_->last_valid()[k] != 0;
-    return py::make_tuple(vec3_array(source_->last_targets()), valid);
+    const std::size_t m = source_->rig().marker_count();
+    if (frame_.markers.size() != m)
+      throw InputError(clip_, "frame " + std::to_string(i),
+                       std::to_string(m - frame_.markers.size()) + " marker(s) invalid in this frame: targets() needs all valid");
+    py::array_t<bool> valid(std::vector<py::ssize_t>{py::ssize_t(m)});
+    for (std::size_t k = 0; k < m; ++k) valid.mutable_data()[k] = true;
+    return py::make_tuple(vec3_array(frame_.markers), valid);
   }
   FloatArray positions(std::size_t i) {
     produce(i);
@@ -150,6 +158,7 @@ class PyClip {
     }
   }
   std::unique_ptr<pipeline::ClipSource> source_;
+  std::string clip_;
   runtime::SourceFrame frame_;
   std::size_t produced_ = std::size_t(-1);
 };
