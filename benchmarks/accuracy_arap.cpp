@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   app.add_option("--animation", opt.animation, "glTF animation index (default 0)");
   app.add_option("--iterations", iterations, "ARAP iterations per frame (default 10, warm-started)");
   app.add_option("--relax-sweeps", opt.relax_sweeps, "diagnosis: decoder relaxation sweeps (default: the decoder's)");
+  app.add_option("--arap-iterations", opt.arap_iterations, "decoder ARAP iterations at the optimisation level");
+  app.add_option("--arap-full-iterations", opt.arap_full_iterations, "decoder ARAP iterations at full resolution");
+  app.add_option("--soft-misfit", opt.soft_misfit, "decoder robust-marker misfit, fraction of the diagonal (0: hard)");
+  app.add_flag("--arap-decoder", opt.arap, "decode with the ARAP energy (ShapeEnergy::kArap, issue 15)");
   app.add_option("--worst", opt.worst, "also report the N worst boneless vertices");
   app.add_flag("--json", json, "print JSON");
   app.add_flag("--per-frame", per_frame, "per-frame errors in the JSON");

@@ -13,12 +13,18 @@
 
 namespace boneless::bench {
 
+// kPlain: Sorkine & Alexa's spokes-and-rims ARAP; kSre: CGAL's SRE_ARAP (Levi & Gotsman 2015,
+// smoothed rotations: the bending term keeps point handles from making spikes), alpha = CGAL's
+// default 0.02 unless given.
+enum class ArapVariant { kPlain, kSre };
+
 class ArapDeformer {
  public:
   // positions/triangles: the rest mesh (welded: one vertex per position); controls: vertex ids
   // held at targets. Preprocesses (factors the system) here; throws std::runtime_error when CGAL
   // refuses (e.g. a non-manifold mesh).
-  ArapDeformer(std::span<const Vec3d> positions, std::span<const Tri> triangles, std::span<const std::uint32_t> controls);
+  ArapDeformer(std::span<const Vec3d> positions, std::span<const Tri> triangles, std::span<const std::uint32_t> controls,
+               ArapVariant variant = ArapVariant::kPlain, double sre_alpha = 0.02);
   ~ArapDeformer();
   ArapDeformer(const ArapDeformer&) = delete;
   ArapDeformer& operator=(const ArapDeformer&) = delete;

@@ -62,6 +62,8 @@ void summarise(MethodSummary& s, const std::vector<FrameAccuracy>& frames, Metho
     s.max_energy = std::max(s.max_energy, x.energy);
     s.max_folds = std::max(s.max_folds, x.folds);
     s.frames_with_folds += x.folds ? 1 : 0;
+    s.max_stretch = std::max(s.max_stretch, x.stretch);
+    s.max_squash = std::max(s.max_squash, x.squash);
   }
   s.mean_error_pct = sum / double(frames.size());  // every frame has the same vertex count
   s.mean_energy = esum / double(frames.size());
@@ -95,10 +97,25 @@ nlohmann::json method_json(const MethodSummary& s) {
   return {{"mean_error_pct", s.mean_error_pct}, {"max_error_pct", s.max_error_pct},
           {"worst_frame_mean_pct", s.worst_frame_mean_pct}, {"mean_energy", s.mean_energy},
           {"max_energy", s.max_energy}, {"ms_per_frame", s.ms_per_frame}, {"max_folds", s.max_folds},
-          {"frames_with_folds", s.frames_with_folds}};
+          {"frames_with_folds", s.frames_with_folds}, {"max_stretch", s.max_stretch}, {"max_squash", s.max_squash}};
 }
 
 }  // namespace
+
+EdgeStretch edge_stretch(std::span<const Vec3d> rest, std::span<const Vec3d> pose, std::span<const Tri> triangles) {
+  BONELESS_ASSERT(rest.size() == pose.size(), "edge_stretch: pose and rest differ in size");
+  EdgeStretch e;
+  for (const Tri& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      const double l0 = (rest[a] - rest[b]).norm();
+      if (!(l0 > 0)) continue;
+      const double l = (pose[a] - pose[b]).norm();
+      e.stretch = std::max(e.stretch, l / l0);
+      e.squash = std::max(e.squash, l > 0 ? l0 / l : std::numeric_limits<double>::infinity());
+    }
+  return e;
+}
 
 AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, const std::string& file) {
   if (asset.animations.empty()) throw InputError(file, "", "the file has no animation to measure against");
@@ -168,6 +185,10 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
   if (opt.gn_iterations >= 0) dset.gauss_newton.max_iterations = opt.gn_iterations;
   if (opt.gn_iterations > 4) dset.gauss_newton.relative_tolerance = 1e-6;
   if (opt.relax_sweeps >= 0) dset.relax_sweeps = opt.relax_sweeps;
+  if (opt.arap_iterations >= 0) dset.arap_iterations = opt.arap_iterations;
+  if (opt.arap_full_iterations >= 0) dset.arap_full_iterations = opt.arap_full_iterations;
+  if (opt.soft_misfit >= 0) dset.soft_misfit = opt.soft_misfit;
+  if (opt.arap) dset.energy = solver::ShapeEnergy::kArap;
   solver::Decoder decoder(rig, dset);
 
   const auto [t0, t1] = character.time_range(opt.animation);
@@ -219,6 +240,8 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
     for (std::size_t w = 0; w < truth_now.size(); ++w) truth_now[w] = truth_welded[w].cast<float>();
     const std::vector<std::uint32_t> truth_folds = folds.inverted(truth_now);
     fa.boneless.folds = count_folds(decoder.welded_positions(), truth_folds);
+    const EdgeStretch bs = edge_stretch(rig->welded_positions, decoder.welded_positions(), rig->welded_triangles);
+    fa.boneless.stretch = bs.stretch, fa.boneless.squash = bs.squash;
 
     if (opt.laplacian) {
       t = Clock::now();
@@ -227,6 +250,8 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
       fa.laplacian = compare(lap, truth, rig->welded_to_file, rep.height);
       fa.laplacian.energy = decoder.full_energy(lap);
       fa.laplacian.folds = count_folds(lap, truth_folds);
+      const EdgeStretch ls = edge_stretch(rig->welded_positions, lap, rig->welded_triangles);
+      fa.laplacian.stretch = ls.stretch, fa.laplacian.squash = ls.squash;
       if (fa.boneless.mean_pct < fa.laplacian.mean_pct) ++rep.frames_boneless_better;
       if (opt.worst)
         for (std::size_t w = 0; w < rep.welded_vertices; ++w) {
@@ -247,6 +272,8 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
       fa.extra = compare(x, truth, rig->welded_to_file, rep.height);
       fa.extra.energy = decoder.full_energy(x);
       fa.extra.folds = count_folds(x, truth_folds);
+      const EdgeStretch es = edge_stretch(rig->welded_positions, x, rig->welded_triangles);
+      fa.extra.stretch = es.stretch, fa.extra.squash = es.squash;
       if (fa.boneless.mean_pct < fa.extra.mean_pct) ++rep.frames_boneless_better_than_extra;
     }
     rep.frames.push_back(fa);
@@ -342,7 +369,8 @@ std::string accuracy_json(const AccuracyReport& r, bool per_frame) {
     for (const FrameAccuracy& f : r.frames) {
       nlohmann::json x = {{"time", f.time},
                           {"boneless", {{"mean_pct", f.boneless.mean_pct}, {"max_pct", f.boneless.max_pct},
-                                        {"energy", f.boneless.energy}, {"folds", f.boneless.folds}}},
+                                        {"energy", f.boneless.energy}, {"folds", f.boneless.folds},
+                                        {"stretch", f.boneless.stretch}, {"squash", f.boneless.squash}}},
                           {"truth_energy", f.truth_energy},
                           {"fell_back", f.fell_back}};
       if (r.have_laplacian)
@@ -350,7 +378,7 @@ std::string accuracy_json(const AccuracyReport& r, bool per_frame) {
                           {"energy", f.laplacian.energy}, {"folds", f.laplacian.folds}};
       if (!r.extra_name.empty())
         x[r.extra_name] = {{"mean_pct", f.extra.mean_pct}, {"max_pct", f.extra.max_pct}, {"energy", f.extra.energy},
-                           {"folds", f.extra.folds}};
+                           {"folds", f.extra.folds}, {"stretch", f.extra.stretch}, {"squash", f.extra.squash}};
       arr.push_back(x);
     }
     j["per_frame"] = arr;
@@ -368,9 +396,9 @@ std::string accuracy_text(const AccuracyReport& r) {
   auto line = [&](const char* name, const MethodSummary& s) {
     std::snprintf(buf, sizeof buf,
                   "  %-9s mean %.3f %%  max %.3f %%  worst frame mean %.3f %%  G mean %.2e max %.2e  %.2f ms/frame  folds "
-                  "max %zu (%zu frames)\n",
+                  "max %zu (%zu frames)  edge stretch %.2fx squash %.2fx\n",
                   name, s.mean_error_pct, s.max_error_pct, s.worst_frame_mean_pct, s.mean_energy, s.max_energy,
-                  s.ms_per_frame, s.max_folds, s.frames_with_folds);
+                  s.ms_per_frame, s.max_folds, s.frames_with_folds, s.max_stretch, s.max_squash);
     o << buf;
   };
   line("boneless", r.boneless);

@@ -42,17 +42,30 @@ struct AccuracyOptions {
   double extremity_weight = 1.0, curvature_weight = 0.5;  // marker suggester bias (marker_suggest.h)
   // Decoder overrides for diagnosis (< 0: the decoder's defaults, which is what a player uses).
   int gn_iterations = -1, relax_sweeps = -1;
+  int arap_iterations = -1, arap_full_iterations = -1;  // kArap's iteration counts (decoder.h)
+  double soft_misfit = -1;  // robust markers (decoder.h); < 0: the decoder's default
+  bool arap = false;  // decode with ShapeEnergy::kArap (issue 15) instead of the decoder's default
   ExtraBaseline extra;       // run when extra.make is set
   std::size_t worst = 0;    // report this many vertices with the largest boneless error (diagnostic)
   // Called after each frame with the fraction done (0..1), from the calling thread.
   std::function<void(double)> progress;
 };
 
+// The most any triangle edge of a pose is stretched and squashed against the rest mesh:
+// max over edges of |e| / |e_rest| and of |e_rest| / |e| (1 for a rigid motion). Edges of zero
+// rest length are skipped; an edge collapsed to zero length squashes by +infinity.
+struct EdgeStretch {
+  double stretch = 1.0;
+  double squash = 1.0;
+};
+EdgeStretch edge_stretch(std::span<const Vec3d> rest, std::span<const Vec3d> pose, std::span<const Tri> triangles);
+
 struct MethodFrame {
   double mean_pct = 0;  // mean vertex error, % of height
   double max_pct = 0;   // max vertex error, % of height
   double energy = 0;    // normalised full-resolution G of the result (dropped markers free)
-  std::size_t folds = 0;  // triangles inverted in their local frame (prep/fold_count.h); truth's excluded
+  std::size_t folds = 0;  // triangles inverted in their local frame (eval/fold_count.h); truth's excluded
+  double stretch = 1.0, squash = 1.0;  // edge_stretch of the welded result
 };
 
 struct FrameAccuracy {
@@ -70,6 +83,7 @@ struct MethodSummary {
   double ms_per_frame = 0;           // wall time per frame (decode or Laplacian solve)
   std::size_t max_folds = 0;         // most inverted triangles in one frame (not inverted in the truth)
   std::size_t frames_with_folds = 0;
+  double max_stretch = 1.0, max_squash = 1.0;  // largest per-frame edge stretch and squash
 };
 
 // A vertex with a large error over the animation, for finding out where and why.

@@ -4,3 +4,4 @@ boneless_test(NAME solver_rig_file_test SOURCES rig_file_test.cpp LIBS boneless:
 boneless_test(NAME solver_gauss_newton_test SOURCES gauss_newton_test.cpp LIBS boneless::solver boneless::eval boneless::assets boneless::meshio)
 boneless_test(NAME solver_real_mesh_test SOURCES real_mesh_test.cpp LIBS boneless::solver boneless::eval boneless::assets boneless::meshio LABELS real)
 boneless_test(NAME solver_arap_level_test SOURCES arap_level_test.cpp LIBS boneless::solver boneless::assets)
+boneless_test(NAME solver_arap_decode_real_test SOURCES arap_decode_real_test.cpp LIBS boneless::solver boneless::meshio boneless::assets LABELS real)
