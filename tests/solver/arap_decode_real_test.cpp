@@ -34,7 +34,7 @@ DecoderSettings arap_settings() {
 void check_edit(const std::string& rel) {
   Mesh mesh;
   const auto rig = bake_file(rel, 16, mesh);
-  const auto targets = test::rotate_limb(mesh, rig->marker_file_vertices, 0.4);
+  const auto targets = test::rotate_limb(mesh, rig->marker_vertices(), 0.4);
   Decoder dec(rig, arap_settings());
   const FrameReport& r = dec.decode(targets);
   ASSERT_FALSE(r.fell_back) << r.reason;
@@ -46,7 +46,7 @@ void check_edit(const std::string& rel) {
   EXPECT_EQ(folds, 0u);
   EXPECT_LE(r.energy, 1e-3);
   for (std::size_t k = 0; k < targets.size(); ++k)
-    EXPECT_LT((dec.positions()[rig->marker_file_vertices[k]] - targets[k]).norm(), 1e-5 * rig->diagonal);
+    EXPECT_LT((dec.positions()[rig->marker_vertices()[k]] - targets[k]).norm(), 1e-5 * rig->diagonal);
   ::testing::Test::RecordProperty("mean_value_G", std::to_string(r.energy));
   ::testing::Test::RecordProperty("laplacian_G", std::to_string(g_lap));
   ::testing::Test::RecordProperty("flipped_triangles", std::to_string(folds));
@@ -71,7 +71,7 @@ TEST(ArapDecodeReal, RigidMotionOfTheCamelIsExact) {
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::Isometry3d m = test::random_rigid(rng, rig->diagonal);
     std::vector<Vec3f> targets;
-    for (std::uint32_t v : rig->marker_file_vertices) targets.push_back((m * mesh.positions[v].cast<double>()).cast<float>());
+    for (std::uint32_t v : rig->marker_vertices()) targets.push_back((m * mesh.positions[v].cast<double>()).cast<float>());
     ASSERT_FALSE(dec.decode(targets).fell_back);
     double worst = 0.0;
     for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
