@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
     mo.markers_up = mocap::detect_up_axis(*stream).vector().cast<float>();
     const mocap::MarkerFrame mf = stream->read(map_frame);
     const markers::MappingResult map = markers::map_markers(body, stream->labels(), mf.positions, mf.valid, mo);
-    std::vector<solver::MarkerBinding> bindings;
-    std::vector<mocap::MarkerBinding> rb;
+    std::vector<MarkerBinding> bindings;
+    std::vector<mocap::MarkerAnchor> rb;
     for (const markers::MappedMarker& m : map.markers)
       if (m.used) bindings.push_back({m.name, m.vertex}), rb.push_back({m.name, body.positions[m.vertex]});
     solver::BakeOptions bo;
