@@ -205,7 +205,7 @@ SkinnedCharacter::SkinnedCharacter(const GltfAsset& asset, const std::string& fi
   if (std::size_t(skin_) >= asset.skins.size()) throw InputError(file, "", "the mesh node's skin is out of range");
   if (asset.joints.size() != nv || asset.weights.size() != nv)
     throw InputError(file, "", "the skinned mesh has no JOINTS_0 / WEIGHTS_0 for every vertex");
-  const GltfSkin& sk = asset.skin_joints;
+  const GltfSkin& sk = joint_table();
   if (sk.inverse_bind_matrices.size() != sk.joints.size())
     throw InputError(file, "skin " + std::to_string(skin_), "inverse bind matrices do not match the joints");
   for (int j : sk.joints)
@@ -235,7 +235,7 @@ SkinnedCharacter::SkinnedCharacter(const GltfAsset& asset, const std::string& fi
 
 std::vector<Vec3f> SkinnedCharacter::skin(std::span<const Mat4d> world) const {
   BONELESS_ASSERT(world.size() == asset_.nodes.size(), "one world matrix per node");
-  const GltfSkin& sk = asset_.skin_joints;
+  const GltfSkin& sk = joint_table();
   std::vector<Mat4d> joint(sk.joints.size());
   for (std::size_t j = 0; j < joint.size(); ++j)
     joint[j] = world[std::size_t(sk.joints[j])] * sk.inverse_bind_matrices[j];

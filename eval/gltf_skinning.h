@@ -61,7 +61,11 @@ class SkinnedCharacter {
   const GltfAsset& asset() const { return asset_; }
   int skin_index() const { return skin_; }  // the first skinned instance's skin
   // The joint table GltfAsset::joints indexes (every skin of the scene combined).
-  const GltfSkin& joint_table() const { return asset_.skin_joints; }
+  // The combined joint table read_gltf builds; an asset put together without one (a single skin)
+  // uses the mesh node's own skin.
+  const GltfSkin& joint_table() const {
+    return asset_.skin_joints.joints.empty() ? asset_.skins[std::size_t(skin_)] : asset_.skin_joints;
+  }
   // Weights after normalisation, per vertex.
   const std::vector<std::array<float, 4>>& weights() const { return weights_; }
 

@@ -377,9 +377,11 @@ TEST_F(MeshIoTest, GltfMissingExternalBufferAndRequiredExtensions) {
   EXPECT_EQ(a.mesh.vertex_count(), 3u);
   EXPECT_EQ(a.mesh.triangle_count(), 1u);  // non-indexed: vertices 0 1 2
   EXPECT_EQ(a.mesh.positions[2], Vec3f::Zero());
-  std::string draco = ok;
-  draco.insert(draco.size() - 1, R"(,"extensionsRequired":["KHR_draco_mesh_compression"],"extensionsUsed":["KHR_draco_mesh_compression"])");
-  expect_error(write("draco.gltf", draco), "JSON", "KHR_draco_mesh_compression");
+  // Draco is decoded now (gltf_multi_mesh_test); an extension the reader does not support is
+  // refused by name.
+  std::string unknown = ok;
+  unknown.insert(unknown.size() - 1, R"(,"extensionsRequired":["EXT_boneless_unknown"],"extensionsUsed":["EXT_boneless_unknown"])");
+  expect_error(write("unknown_ext.gltf", unknown), "", "EXT_boneless_unknown");
 }
 
 TEST_F(MeshIoTest, UnsupportedExtensionsAndMissingFiles) {

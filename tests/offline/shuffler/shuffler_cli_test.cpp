@@ -30,7 +30,7 @@ class SegmentCli : public ::testing::Test {
     for (int y = 1; y < 4; ++y) cells.push_back({0, y, 0});
     Mesh l = test::make_polycube(cells, 4);
     l.face_labels.clear();
-    mesh_ = (dir_ / "l.off").string();
+    mesh_ = (dir_ / "l.obj").string();
     write_mesh(l, mesh_);
     faces_ = l.triangles.size();
   }
