@@ -10,22 +10,11 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "solver/internal/run_chunks.h"
 
 namespace boneless::solver {
 namespace {
 
-constexpr std::size_t kChunk = 256;
-
-void run_chunks(ThreadPool* pool, std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn) {
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  auto body = [&](std::size_t b, std::size_t e) {
-    for (std::size_t c = b; c < e; ++c) fn(c * kChunk, std::min(n, (c + 1) * kChunk));
-  };
-  if (pool && chunks > 1)
-    pool->parallel_for_affine(chunks, body);
-  else
-    body(0, chunks);
-}
 
 double cotangent(const Vec3d& a, const Vec3d& b, const Vec3d& c) {  // angle at a
   const Vec3d u = b - a, v = c - a;

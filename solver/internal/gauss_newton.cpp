@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "solver/internal/run_chunks.h"
 
 extern "C" {
 #include <camd.h>  // SuiteSparse's constrained minimum degree (libsuitesparse-dev)
@@ -20,23 +21,6 @@ extern "C" {
 
 namespace boneless::solver {
 namespace {
-
-// Small chunks: the optimisation level has a few thousand vertices, and two threads need several
-// chunks each to balance.
-constexpr std::size_t kChunk = 256;
-
-void run_chunks(ThreadPool* pool, std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn) {
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  auto body = [&](std::size_t b, std::size_t e) {
-    for (std::size_t c = b; c < e; ++c) fn(c * kChunk, std::min(n, (c + 1) * kChunk));
-  };
-  // Affine: the same chunks go to the same thread at every call, so the per-vertex arrays the
-  // iterations write stay in one core's cache.
-  if (pool && chunks > 1)
-    pool->parallel_for_affine(chunks, body);
-  else
-    body(0, chunks);
-}
 
 // Constrained minimum-degree order of symmetric `k` (CAMD): every vertex with last[v] != 0
 // after all others. Returns new position -> old index.
