@@ -10,6 +10,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every static library is position independent so the Python module (python/, a shared object)
+# can link them; on x86-64 this costs the decode nothing measurable (see BENCHMARKS.md).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(BONELESS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BONELESS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
