@@ -27,7 +27,7 @@ endif()
 if(CGAL_FOUND)
   # arap_playback: issue 15's measurement, a real clip on a mesh through boneless and CGAL ARAP / SRE_ARAP.
   add_executable(arap_playback ${CMAKE_CURRENT_LIST_DIR}/arap_playback.cpp)
-  target_link_libraries(arap_playback PRIVATE boneless_arap_deform boneless::eval boneless::markers boneless::mocap_io
+  target_link_libraries(arap_playback PRIVATE boneless_arap_deform boneless::eval boneless::markers boneless::preview boneless::mocap_io
                                               boneless::solver boneless::meshio boneless::core CLI11::CLI11
                                               nlohmann_json::nlohmann_json)
   target_include_directories(arap_playback PRIVATE ${PROJECT_SOURCE_DIR})

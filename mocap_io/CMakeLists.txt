@@ -8,6 +8,7 @@ add_library(boneless_mocap_io STATIC
   bvh_kinematics.cpp
   marker_stream.cpp
   retarget.cpp
+  motion_transfer.cpp
   inspect.cpp)
 add_library(boneless::mocap_io ALIAS boneless_mocap_io)
 target_include_directories(boneless_mocap_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -267,6 +267,29 @@ Retargeter::Retargeter(MarkerStream& stream, std::vector<MarkerAnchor> bindings,
   }
   transform_ = s->compose(pre);
   alignment_frame_ = best;
+  if (options.transfer_motion) calibrate_transfer(options.transfer);
+}
+
+void Retargeter::calibrate_transfer(const MotionTransferOptions& options) {
+  MarkerSample calib;
+  std::vector<MarkerSample> samples;
+  auto sample = [&](std::int64_t k) {
+    MarkerFrame f;
+    gaps_.stream().read(k, f);
+    MarkerSample s;
+    for (std::size_t m : marker_of_) {
+      s.positions.push_back(transform_.apply(f.positions[m].cast<double>()).cast<float>());
+      s.valid.push_back(f.valid[m]);
+    }
+    return s;
+  };
+  calib = sample(alignment_frame_);
+  const std::int64_t n = frame_count();
+  const std::int64_t count = std::min<std::int64_t>(std::max(1, options.samples), n);
+  for (std::int64_t s = 0; s < count; ++s) samples.push_back(sample(count == 1 ? 0 : s * (n - 1) / (count - 1)));
+  std::vector<Vec3f> rest;
+  for (const MarkerAnchor& b : bindings_) rest.push_back(b.rest);
+  transfer_ = std::make_unique<MotionTransfer>(rest, calib, samples, options);
 }
 
 void Retargeter::read(std::int64_t frame, RetargetFrame& out) {
@@ -281,6 +304,7 @@ void Retargeter::read(std::int64_t frame, RetargetFrame& out) {
     out.valid[b] = frame_.valid[m];
     out.filled[b] = filled_[m];
   }
+  if (transfer_) transfer_->apply(out.targets, out.valid);
 }
 
 std::vector<MarkerAnchor> bind_to_skin(BvhMarkerStream& stream, std::vector<MarkerAnchor> bindings,

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,6 +22,7 @@
 #include "core/axis.h"
 #include "core/types.h"
 #include "mocap_io/marker_stream.h"
+#include "mocap_io/motion_transfer.h"
 
 namespace boneless::mocap {
 
@@ -94,6 +96,12 @@ struct RetargetOptions {
   // the first frame where every bound marker is valid, else the one with most valid (>= 3).
   std::optional<std::int64_t> align_frame;
   int max_gap = 12;                       // frames filled by interpolation; 0 disables filling
+  // Carry the subject's motion to the character's proportions instead of pinning the character to
+  // the subject's positions (motion_transfer.h): calibrated on the alignment frame and on
+  // transfer.samples frames of the clip. Needs the alignment; without one it stays off
+  // (motion_transfer() is null).
+  bool transfer_motion = false;
+  MotionTransferOptions transfer;
 };
 
 struct RetargetFrame {
@@ -118,9 +126,13 @@ class Retargeter {
   std::int64_t alignment_frame() const { return alignment_frame_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
 
+  // Targets of `frame`: the aligned positions, or with transfer_motion the transferred ones.
   void read(std::int64_t frame, RetargetFrame& out);
+  // The motion transfer in use (null when transfer_motion is off or could not be calibrated).
+  const MotionTransfer* motion_transfer() const { return transfer_.get(); }
 
  private:
+  void calibrate_transfer(const MotionTransferOptions& options);
   GapFiller gaps_;
   std::vector<MarkerAnchor> bindings_;
   std::vector<std::size_t> marker_of_;
@@ -131,6 +143,7 @@ class Retargeter {
   std::vector<std::string> warnings_;
   MarkerFrame frame_;
   std::vector<std::uint8_t> filled_;
+  std::unique_ptr<MotionTransfer> transfer_;
 };
 
 class BvhMarkerStream;

@@ -95,9 +95,18 @@ Rig bake_rig(const Mesh& mesh, std::span<const MarkerBinding> markers, const Bak
   std::vector<std::uint32_t> welded_markers;
   for (const MarkerBinding& m : markers) {
     if (m.name.empty()) throw InputError(file, "", "a marker has an empty name");
-    if (m.file_vertex >= mesh.vertex_count())
+    if (m.file_vertex >= mesh.vertex_count()) {
+      // Counted as `inspect` and the marker map count: the file's positions are its vertices; the
+      // corners split where UVs or normals differ are render vertices (ids past the positions name
+      // those).
+      const std::size_t nv = mesh.vertex_count(), positions = rig.welded_positions.size();
+      std::string has = std::to_string(nv) + " vertices";
+      if (positions < nv)
+        has = std::to_string(positions) + " vertices (ids up to " + std::to_string(nv - 1) + " name its " +
+              std::to_string(nv) + " render vertices, corners split where UVs or normals differ)";
       throw InputError(file, "", "marker '" + m.name + "' uses vertex " + std::to_string(m.file_vertex) +
-                                     " but the mesh has " + std::to_string(mesh.vertex_count()) + " vertices");
+                                     " but the mesh has " + has);
+    }
     if (!names.insert(m.name).second) throw InputError(file, "", "marker name '" + m.name + "' appears twice");
     const std::uint32_t w = rig.file_to_welded[m.file_vertex];
     if (!owner[w].empty())

@@ -1,8 +1,10 @@
 // Retargeting: Umeyama recovers a known similarity, unit conversion, up-axis detection,
-// gap filling (short gaps interpolated, long ones left invalid), the whole chain.
+// gap filling (short gaps interpolated, long ones left invalid), the whole chain; motion transfer
+// onto the character's proportions (mocap_io/motion_transfer.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <random>
 
 #include "core/error.h"
@@ -263,6 +265,192 @@ TEST(Retargeter, TrimmedAlignmentIgnoresMarkersFarFromTheirVertex) {
   trimmed.align_keep = 0.6;
   EXPECT_GT(worst_good(all), 0.02);
   EXPECT_LT(worst_good(trimmed), 1e-4);
+}
+
+// A torso and a two-bone arm. The character's arm bones are 0.30 and 0.25 long; the subject's
+// 1.4 times longer (another person's proportions). The subject swings the arm at the shoulder,
+// bends the elbow and twists the forearm; frame 0 is the rest pose of both.
+struct Arm {
+  std::vector<Vec3d> character, subject_rest;
+  std::vector<int> segment;  // 0 torso, 1 upper arm, 2 forearm
+  static constexpr std::int64_t kFrames = 80;
+  Arm() {
+    for (int i = 0; i < 6; ++i) {  // torso markers
+      const Vec3d p(i % 2 ? 0.12 : -0.12, 1.0 + 0.1 * (i / 2), i % 3 == 0 ? 0.08 : -0.06);
+      character.push_back(p), subject_rest.push_back(p), segment.push_back(0);
+    }
+    const Vec3d shoulder(0.2, 1.3, 0.0);
+    const Vec3d radial[3] = {Vec3d(0, 0.04, 0), Vec3d(0, 0, 0.04), Vec3d(0, -0.03, -0.02)};
+    for (int bone = 1; bone <= 2; ++bone)
+      for (int m = 0; m < 3; ++m) {
+        const double t = 0.2 + 0.3 * m;
+        const double upper = bone == 1 ? t : 1.0, fore = bone == 1 ? 0.0 : t;
+        character.push_back(shoulder + Vec3d(0.30 * upper + 0.25 * fore, 0, 0) + radial[m]);
+        subject_rest.push_back(shoulder + 1.4 * Vec3d(0.30 * upper + 0.25 * fore, 0, 0) + radial[m]);
+        segment.push_back(bone);
+      }
+  }
+  // The shoulder's rotation at frame k, and the elbow's relative to the upper arm.
+  static Mat3d shoulder_rotation(std::int64_t k) {
+    return Eigen::AngleAxisd(0.9 * std::sin(0.08 * double(k)), Vec3d::UnitZ()).toRotationMatrix();
+  }
+  static Mat3d elbow_rotation(std::int64_t k) {
+    return Eigen::AngleAxisd(1.3 * double(k) / kFrames, Vec3d(0, 0.3, 1).normalized()) *
+           Eigen::AngleAxisd(0.6 * std::sin(0.05 * double(k)), Vec3d::UnitX()).toRotationMatrix();
+  }
+  // The subject at frame k (a rigid motion `whole` applied after the arm's pose).
+  std::vector<Vec3d> subject(std::int64_t k, const Eigen::Isometry3d& whole = Eigen::Isometry3d::Identity(),
+                             double proportion = 1.4) const {
+    const Vec3d shoulder(0.2, 1.3, 0.0), elbow_rest = shoulder + Vec3d(proportion * 0.30, 0, 0);
+    const Mat3d ra = shoulder_rotation(k), rb = elbow_rotation(k);
+    const Vec3d elbow = shoulder + ra * (elbow_rest - shoulder);
+    std::vector<Vec3d> out;
+    for (std::size_t i = 0; i < character.size(); ++i) {
+      const Vec3d r = proportion == 1.4 ? subject_rest[i] : character[i];
+      Vec3d p = r;
+      if (segment[i] == 1) p = shoulder + ra * (r - shoulder);
+      if (segment[i] == 2) p = elbow + ra * rb * (r - elbow_rest);
+      out.push_back(whole * p);
+    }
+    return out;
+  }
+};
+
+MarkerSample sample_of(const std::vector<Vec3d>& p, const std::vector<std::uint8_t>& valid = {}) {
+  MarkerSample s;
+  for (const Vec3d& v : p) s.positions.push_back(v.cast<float>());
+  s.valid = valid.empty() ? std::vector<std::uint8_t>(p.size(), 1) : valid;
+  return s;
+}
+
+// Largest relative change of a same-bone marker distance from the character's rest.
+double worst_bone_length_error(const Arm& arm, std::span<const Vec3f> q) {
+  double worst = 0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    for (std::size_t j = i + 1; j < q.size(); ++j)
+      if (arm.segment[i] == arm.segment[j]) {
+        const double r = (arm.character[i] - arm.character[j]).norm();
+        worst = std::max(worst, std::abs((q[i] - q[j]).cast<double>().norm() - r) / r);
+      }
+  return worst;
+}
+
+// Angle between the forearm's direction (first to last marker) in q and the character's forearm
+// turned by the subject's shoulder and elbow rotations at frame k.
+double forearm_angle(const Arm& arm, std::span<const Vec3f> q, std::int64_t k) {
+  const Vec3d a = (q[11] - q[9]).cast<double>().normalized();
+  const Vec3d b = (Arm::shoulder_rotation(k) * Arm::elbow_rotation(k) * (arm.character[11] - arm.character[9])).normalized();
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+}
+
+TEST(MotionTransfer, CarriesTheSubjectsMotionWithTheCharactersBoneLengths) {
+  const Arm arm;
+  std::vector<MarkerSample> samples;
+  for (std::int64_t k = 0; k < Arm::kFrames; k += 4) samples.push_back(sample_of(arm.subject(k)));
+  std::vector<Vec3f> rest;
+  for (const Vec3d& r : arm.character) rest.push_back(r.cast<float>());
+  MotionTransfer transfer(rest, sample_of(arm.subject(0)), samples);
+  // The calibrated neighbours of an arm marker are on its own bone first (they moved rigidly).
+  for (std::size_t i = 6; i < 12; ++i) {
+    EXPECT_EQ(arm.segment[transfer.neighbours(i)[0]], arm.segment[i]) << i;
+    EXPECT_EQ(arm.segment[transfer.neighbours(i)[1]], arm.segment[i]) << i;
+  }
+  double worst_raw = 0, worst = 0, worst_angle = 0, worst_raw_angle = 0, worst_rest = 0;
+  for (std::int64_t k = 0; k < Arm::kFrames; ++k) {
+    const std::vector<Vec3d> subject = arm.subject(k);
+    std::vector<Vec3f> q;
+    for (const Vec3d& p : subject) q.push_back(p.cast<float>());
+    worst_raw = std::max(worst_raw, worst_bone_length_error(arm, q));
+    worst_raw_angle = std::max(worst_raw_angle, forearm_angle(arm, q, k));
+    ASSERT_TRUE(transfer.apply(q, std::vector<std::uint8_t>(q.size(), 1)));
+    worst = std::max(worst, worst_bone_length_error(arm, q));
+    worst_angle = std::max(worst_angle, forearm_angle(arm, q, k));
+    if (k == 0) {
+      // In the calibration frame the targets are the rest anchors, up to a translation (the
+      // subject's longer arm moves the markers' mean; the Retargeter's alignment centres it).
+      const Vec3d shift = q[0].cast<double>() - arm.character[0];
+      for (std::size_t i = 0; i < q.size(); ++i)
+        worst_rest = std::max(worst_rest, (q[i].cast<double>() - arm.character[i] - shift).norm());
+    }
+  }
+  std::printf("[ motion transfer ] bone length error raw %.3f, transferred %.4f; forearm direction off by %.3f rad "
+              "(raw markers %.3f)\n", worst_raw, worst, worst_angle, worst_raw_angle);
+  // Raw, the subject's bones are 40 % too long for the character; transferred, they keep the
+  // character's length (the joint's bending is shared with the pairs across it: 2.5 % measured)
+  // while the forearm points where the subject's does (0.12 rad measured: the same sharing).
+  EXPECT_GT(worst_raw, 0.3);
+  EXPECT_LT(worst, 0.04);
+  EXPECT_LT(worst_angle, 0.2);
+  EXPECT_LT(worst_rest, 1e-2);  // the weak pull toward the subject's longer arm: 0.005 measured
+}
+
+TEST(MotionTransfer, ARigidMotionOfTheSameProportionsIsKeptAndInvalidMarkersStayFinite) {
+  const Arm arm;
+  std::vector<MarkerSample> samples;
+  for (std::int64_t k = 0; k < Arm::kFrames; k += 4) samples.push_back(sample_of(arm.subject(k, Eigen::Isometry3d::Identity(), 1.0)));
+  std::vector<Vec3f> rest;
+  for (const Vec3d& r : arm.character) rest.push_back(r.cast<float>());
+  MotionTransfer transfer(rest, sample_of(arm.subject(0, Eigen::Isometry3d::Identity(), 1.0)), samples);
+  for (const double angle : {0.0, 1.1, 2.9}) {
+    const Eigen::Isometry3d whole = Eigen::Translation3d(0.5, -0.2, angle) * Eigen::AngleAxisd(angle, Vec3d(1, 2, 3).normalized());
+    const std::vector<Vec3d> subject = arm.subject(0, whole, 1.0);
+    std::vector<Vec3f> q;
+    for (const Vec3d& p : subject) q.push_back(p.cast<float>());
+    ASSERT_TRUE(transfer.apply(q, std::vector<std::uint8_t>(q.size(), 1)));
+    // A rigid motion of the character's own proportions is reachable and kept.
+    for (std::size_t i = 0; i < q.size(); ++i) EXPECT_LE((q[i].cast<double>() - subject[i]).norm(), 1e-4) << angle << " " << i;
+    // A forearm marker lost (and its position garbage): the others still follow, all finite.
+    std::vector<std::uint8_t> valid(q.size(), 1);
+    valid[10] = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = subject[i].cast<float>();
+    q[10] = Vec3f(1e6f, -1e6f, 3e5f);
+    ASSERT_TRUE(transfer.apply(q, valid));
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      ASSERT_TRUE(q[i].allFinite());
+      EXPECT_LE((q[i].cast<double>() - subject[i]).norm(), 1e-4) << angle << " " << i;
+    }
+  }
+  // Too few valid markers: the targets are left alone.
+  std::vector<Vec3f> q(rest.size(), Vec3f(7, 7, 7));
+  std::vector<std::uint8_t> valid(rest.size(), 0);
+  valid[0] = valid[1] = 1;
+  EXPECT_FALSE(transfer.apply(q, valid));
+  EXPECT_EQ(q[5], Vec3f(7, 7, 7));
+}
+
+TEST(Retargeter, TransferMotionGivesTargetsTheCharactersProportions) {
+  // The arm through the whole chain (mm, Z up): aligned positions keep the subject's bone
+  // lengths, transferred ones the character's.
+  const Arm arm;
+  std::vector<std::string> labels;
+  std::vector<MarkerAnchor> bind;
+  for (std::size_t i = 0; i < arm.character.size(); ++i) {
+    labels.push_back("m" + std::to_string(i));
+    bind.push_back({labels.back(), arm.character[i].cast<float>()});
+  }
+  const Mat3d y_to_z = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();
+  FunctionStream cap(labels, Arm::kFrames, 100, "mm", [&](std::int64_t k, MarkerFrame& f) {
+    const std::vector<Vec3d> s = arm.subject(k);
+    for (std::size_t i = 0; i < s.size(); ++i) f.positions[i] = (1000.0 * (y_to_z * s[i])).cast<float>();
+  });
+  RetargetOptions o;
+  o.up_axis = SignedAxis{2, 1};
+  o.align_frame = 0;
+  Retargeter raw(cap, bind, o);
+  EXPECT_EQ(raw.motion_transfer(), nullptr);
+  o.transfer_motion = true;
+  Retargeter moved(cap, bind, o);
+  ASSERT_NE(moved.motion_transfer(), nullptr);
+  double worst_raw = 0, worst = 0;
+  RetargetFrame f;
+  for (std::int64_t k = 0; k < Arm::kFrames; k += 7) {
+    raw.read(k, f);
+    worst_raw = std::max(worst_raw, worst_bone_length_error(arm, f.targets));
+    moved.read(k, f);
+    worst = std::max(worst, worst_bone_length_error(arm, f.targets));
+  }
+  EXPECT_GT(worst_raw, 0.15);
+  EXPECT_LT(worst, 0.04);
 }
 
 }  // namespace
