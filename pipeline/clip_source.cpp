@@ -12,6 +12,7 @@
 #include "core/text_reader.h"
 #include "core/error.h"
 #include "mocap_io/bvh_stream.h"
+#include "mocap_io/c3d_stream.h"
 
 namespace boneless::pipeline {
 
@@ -62,6 +63,13 @@ void parse_frame_range(const std::string& text, ClipSourceOptions& options) {
 ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesystem::path& clip,
                        ClipSourceOptions options)
     : rig_(std::move(rig)), stream_(mocap::open_marker_stream(clip)), decoder_(rig_, options.decoder) {
+  // The reader's own warnings first (a truncated file, a header that disagrees with its
+  // parameters): every command that plays or exports the clip passes them on to the user.
+  const std::vector<std::string>* reader_warnings = nullptr;
+  if (auto* c3d = dynamic_cast<const mocap::C3dMarkerStream*>(stream_.get())) reader_warnings = &c3d->reader().info().warnings;
+  if (auto* bvh = dynamic_cast<const mocap::BvhMarkerStream*>(stream_.get())) reader_warnings = &bvh->reader().info().warnings;
+  if (reader_warnings)
+    for (const auto& w : *reader_warnings) warnings_.push_back(clip.filename().string() + ": " + w);
   const auto& labels = stream_->labels();
   std::vector<mocap::MarkerAnchor> bindings;
   binding_of_marker_.assign(rig_->marker_count(), -1);

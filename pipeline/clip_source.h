@@ -69,6 +69,9 @@ class ClipSource : public runtime::FrameSource {
   // Output frame <- model space: identity, or the quarter or half turn of ClipSourceOptions::upright.
   const Eigen::Matrix3f& output_rotation() const { return output_rotation_; }
 
+  // What the user should hear about the clip: the reader's warnings (C3D / BVH info().warnings,
+  // each prefixed with the file name, e.g. a truncated file's frame count), then the binding's and
+  // the retargeter's. Commands print one line each to stderr and put them in their JSON reports.
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::vector<DecodeRecord>& records() const { return records_; }
   const solver::Rig& rig() const { return *rig_; }

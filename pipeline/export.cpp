@@ -82,9 +82,10 @@ ExportResult export_clip(const ExportRequest& request) {
                                runtime::animation_format_of(request.output) == runtime::AnimationFormat::kGlb);
   PlaybackRequest playback = request.playback;
   playback.upright = self_contained;  // caches keep the mesh's own frame
+  playback.print_warnings = false;    // they go into the result; the caller reports them
   std::unique_ptr<ClipSource> source = make_clip_source(playback);
   ExportResult result;
-  // make_clip_source printed the clip's warnings already.
+  result.warnings = source->warnings();
   Mesh rest = source->rig().mesh;
   for (Vec3f& p : rest.positions) p = source->output_rotation() * p;
   for (Vec3f& n : rest.normals) n = source->output_rotation() * n;

@@ -26,7 +26,7 @@ struct ExportResult {
   std::size_t fell_back = 0;                    // frames that kept the last good pose
   double fps = 0;
   std::vector<std::filesystem::path> side_files;  // rest mesh beside a PC2/MDD, USD's texture
-  std::vector<std::string> warnings;            // the clip's and the reader's warnings
+  std::vector<std::string> warnings;            // the clip's and the reader's warnings (not printed)
 };
 
 // Decodes the clip onto the rig and writes every output frame. PC2 and MDD keep the rig mesh's own

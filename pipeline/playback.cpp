@@ -50,7 +50,8 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
   options.upright = request.upright;
   options.decoder.threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
   auto source = std::make_unique<ClipSource>(rig, request.clip, options);
-  for (const auto& w : source->warnings()) std::fprintf(stderr, "boneless: warning: %s\n", w.c_str());
+  if (request.print_warnings)
+    for (const auto& w : source->warnings()) std::fprintf(stderr, "boneless: warning: %s\n", w.c_str());
   return source;
 }
 
@@ -119,7 +120,8 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   std::fprintf(stderr, "%s", runtime::format_summary(result.summary).c_str());
   if (result.fell_back)
     std::fprintf(stderr, "boneless: warning: %zu frame(s) kept the last good pose (the solve failed)\n", result.fell_back);
-  if (!request.stats_json.empty()) runtime::write_stats_json(request.stats_json, player.stats(), result.summary);
+  if (!request.stats_json.empty())
+    runtime::write_stats_json(request.stats_json, player.stats(), result.summary, source.warnings());
   return result;
 }
 

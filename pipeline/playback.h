@@ -33,6 +33,7 @@ struct PlaybackRequest {
   double max_fps = 0;           // fps 0: play clips faster than this at an integer fraction of
                                 // their rate (see ClipSourceOptions::max_output_fps)
   bool upright = true;          // see ClipSourceOptions::upright (exports turn it off)
+  bool print_warnings = true;   // make_clip_source prints the clip's warnings to stderr
   // Text over the frames: the window's timings and keys by default; `render` asks for the
   // caption (frame number and time) or nothing.
   runtime::PlayerOptions::Overlay overlay = runtime::PlayerOptions::Overlay::kFull;
@@ -50,7 +51,8 @@ struct PlaybackResult {
 // Parses "WxH" (both even, 16..8192); throws InputError naming `--size` otherwise.
 void parse_size(const std::string& text, std::uint32_t& width, std::uint32_t& height);
 
-// Loads the rig and opens the clip as a decoded frame source; prints its warnings to stderr.
+// Loads the rig and opens the clip as a decoded frame source; prints its warnings to stderr
+// (one line each, "boneless: warning: ...") unless request.print_warnings is false.
 // Throws InputError for bad files or options.
 std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request);
 

@@ -67,7 +67,7 @@ std::string format_summary(const PlaybackSummary& s) {
 }
 
 void write_stats_json(const std::filesystem::path& path, const std::vector<FrameStats>& frames,
-                      const PlaybackSummary& summary) {
+                      const PlaybackSummary& summary, const std::vector<std::string>& warnings) {
   nlohmann::json j;
   j["summary"] = {{"frames", summary.frames},       {"dropped", summary.dropped},
                   {"late", summary.late},           {"dropped_after_warmup", summary.dropped_after_warmup},
@@ -86,6 +86,7 @@ void write_stats_json(const std::filesystem::path& path, const std::vector<Frame
     e["source"] = src;
     list.push_back(std::move(e));
   }
+  j["warnings"] = warnings;
   j["frames"] = std::move(list);
   write_file_atomically(path, j.dump(1) + "\n");
 }

@@ -50,9 +50,10 @@ PlaybackSummary summarize(const std::vector<FrameStats>& frames, double wall_s, 
 // Several lines of text for the terminal at exit.
 std::string format_summary(const PlaybackSummary& summary);
 
-// {"summary": {...}, "frames": [{"frame":..,"source_ms":..,...,"source":{"decode":..}}, ...]}
-// through core/atomic_file.h. Throws InputError naming the path on failure.
+// {"summary": {...}, "warnings": [...], "frames": [{"frame":..,"source_ms":..,...,"source":{"decode":..}}, ...]}
+// through core/atomic_file.h; `warnings` are the source's (e.g. a truncated clip), one string each.
+// Throws InputError naming the path on failure.
 void write_stats_json(const std::filesystem::path& path, const std::vector<FrameStats>& frames,
-                      const PlaybackSummary& summary);
+                      const PlaybackSummary& summary, const std::vector<std::string>& warnings = {});
 
 }  // namespace boneless::runtime

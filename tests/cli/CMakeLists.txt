@@ -6,3 +6,9 @@ boneless_test(NAME cli_inspect_mocap_test SOURCES inspect_mocap_test.cpp LIBS bo
   LABELS cli)
 target_compile_definitions(cli_inspect_mocap_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
 add_dependencies(cli_inspect_mocap_test boneless)
+# Reader warnings (a truncated C3D) reach stderr and the JSON reports of export, render and play.
+boneless_test(NAME cli_warnings_test SOURCES warnings_test.cpp
+  LIBS boneless::solver boneless::assets boneless::meshio boneless::mocap_io boneless::runtime nlohmann_json::nlohmann_json
+  LABELS cli)
+target_compile_definitions(cli_warnings_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
+add_dependencies(cli_warnings_test boneless)
