@@ -11,7 +11,8 @@
 
 namespace boneless {
 
-MarkerMap parse_marker_map(std::string_view json, const std::string& file, std::optional<std::size_t> vertex_count) {
+MarkerMap parse_marker_map(std::string_view json, const std::string& file, std::optional<std::size_t> vertex_count,
+                           std::optional<std::size_t> file_vertices) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(json.begin(), json.end());
@@ -38,9 +39,15 @@ MarkerMap parse_marker_map(std::string_view json, const std::string& file, std::
       throw InputError(file, where, "marker '" + name + "' has a negative vertex id");
     const std::uint64_t v = m["vertex"].get<std::uint64_t>();
     if (v > 0xfffffffeull) throw InputError(file, where, "marker '" + name + "' vertex id is too large");
-    if (vertex_count && v >= *vertex_count)
-      throw InputError(file, where, "marker '" + name + "' uses vertex " + std::to_string(v) + " but the mesh has " +
-                                        std::to_string(*vertex_count) + " vertices");
+    if (vertex_count && v >= *vertex_count) {
+      // Counted as `inspect` counts: the file's positions are its vertices; the corners split
+      // where UVs or normals differ are render vertices (ids past the positions name those).
+      std::string has = std::to_string(*vertex_count) + " vertices";
+      if (file_vertices && *file_vertices < *vertex_count)
+        has = std::to_string(*file_vertices) + " vertices (ids up to " + std::to_string(*vertex_count - 1) + " name its " +
+              std::to_string(*vertex_count) + " render vertices, corners split where UVs or normals differ)";
+      throw InputError(file, where, "marker '" + name + "' uses vertex " + std::to_string(v) + " but the mesh has " + has);
+    }
     if (!names.insert(name).second) throw InputError(file, where, "marker name '" + name + "' appears twice");
     if (!vertices.insert(v).second)
       throw InputError(file, where, "vertex " + std::to_string(v) + " carries two markers (second: '" + name + "')");
@@ -60,12 +67,13 @@ MarkerMap parse_marker_map(std::string_view json, const std::string& file, std::
   return map;
 }
 
-MarkerMap read_marker_map(const std::filesystem::path& path, std::optional<std::size_t> vertex_count) {
+MarkerMap read_marker_map(const std::filesystem::path& path, std::optional<std::size_t> vertex_count,
+                          std::optional<std::size_t> file_vertices) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "", "cannot open marker map");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_marker_map(ss.str(), path.string(), vertex_count);
+  return parse_marker_map(ss.str(), path.string(), vertex_count, file_vertices);
 }
 
 std::string marker_map_to_json(const MarkerMap& map) {

@@ -26,12 +26,17 @@ struct MarkerMap {
 // Parses marker-map JSON. Throws InputError(file, where, reason) for malformed JSON (where =
 // "byte N" from the parser), a missing or mistyped field (a "mesh_up" that is no axis, a
 // negative "align_frame"), an empty or repeated name, a repeated
-// vertex, or (when vertex_count is given) a vertex id >= vertex_count.
+// vertex, or (when vertex_count is given) a vertex id >= vertex_count. vertex_count is the Mesh's
+// (render) vertex count; file_vertices, when given, the file's position records (OBJ `v` lines,
+// fewer where corners are split by UV): the error then counts those as `inspect` does
+// ("the mesh has 19158 vertices (ids up to 21832 name its 21833 render vertices, ...)").
 MarkerMap parse_marker_map(std::string_view json, const std::string& file,
-                           std::optional<std::size_t> vertex_count = std::nullopt);
+                           std::optional<std::size_t> vertex_count = std::nullopt,
+                           std::optional<std::size_t> file_vertices = std::nullopt);
 
 // Reads and parses a marker-map file (InputError also when it cannot be opened).
-MarkerMap read_marker_map(const std::filesystem::path& path, std::optional<std::size_t> vertex_count = std::nullopt);
+MarkerMap read_marker_map(const std::filesystem::path& path, std::optional<std::size_t> vertex_count = std::nullopt,
+                          std::optional<std::size_t> file_vertices = std::nullopt);
 
 // The JSON text (two-space indented, entries in order).
 std::string marker_map_to_json(const MarkerMap& map);

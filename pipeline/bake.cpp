@@ -5,6 +5,7 @@
 #include "core/text_reader.h"
 #include "meshio/marker_map.h"
 #include "meshio/mesh_io.h"
+#include "meshio/obj_io.h"
 #include "solver/rig_file.h"
 
 namespace boneless::pipeline {
@@ -66,10 +67,14 @@ BakeResult bake(const BakeRequest& request) {
   if (!(request.opt_level > 0.0 && request.opt_level <= 1.0))
     throw InputError("", "--opt-level", "must be in (0, 1], got " + std::to_string(request.opt_level));
   BakeResult result;
-  Mesh mesh = read_mesh(request.mesh);
+  // An OBJ's `v` records, which corners split by UV outnumber: a bad marker id's error counts both.
+  MeshFileStats stats;
+  const bool obj = detail::to_lower(request.mesh.extension().string()) == ".obj";
+  Mesh mesh = obj ? read_obj(request.mesh, &stats) : read_mesh(request.mesh);
   result.file_vertices = mesh.vertex_count();
   embed_texture_file(mesh, request.mesh, result.warnings);
-  MarkerMap map = read_marker_map(request.markers, mesh.vertex_count());
+  MarkerMap map = read_marker_map(request.markers, mesh.vertex_count(),
+                                  obj ? std::optional<std::size_t>(stats.file_vertices) : std::nullopt);
   if (map.markers.empty()) throw InputError(request.markers.string(), "", "the marker map has no markers");
   if (const std::uint32_t group = group_to_bake(mesh, request); group != kInvalidIndex) {
     result.group = mesh.label_names[group];

@@ -58,5 +58,31 @@ TEST(MarkerMap, DefectsAreClearErrors) {
   EXPECT_NE(error_of(one + "\"align_frame\": \"75\"}").find("align_frame"), std::string::npos);
 }
 
+// Counted as `inspect` counts (issue 17): with the file's position records given (OBJ `v` lines,
+// fewer than the render vertices where corners are split by UV), the error names those as the
+// mesh's vertices and the render count as what the ids reach; ids between the two still load.
+TEST(MarkerMap, BadIdCountsTheFilesVerticesApartFromRenderVertices) {
+  auto error = [](std::uint32_t v) {
+    try {
+      parse_marker_map("{\"markers\": [{\"name\": \"A\", \"vertex\": " + std::to_string(v) + "}]}", "m.json", 21833,
+                       19158);
+    } catch (const InputError& e) {
+      return e.reason();
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error(21833), "marker 'A' uses vertex 21833 but the mesh has 19158 vertices (ids up to 21832 name its 21833 "
+                          "render vertices, corners split where UVs or normals differ)");
+  EXPECT_EQ(error(20000), "");  // a render vertex past the positions: a split corner, still valid
+  EXPECT_EQ(error(19157), "");
+  // Without the file's count, or when the two agree, one count.
+  try {
+    parse_marker_map("{\"markers\": [{\"name\": \"A\", \"vertex\": 7}]}", "m.json", 7, 7);
+    ADD_FAILURE() << "vertex 7 of 7 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.reason(), "marker 'A' uses vertex 7 but the mesh has 7 vertices");
+  }
+}
+
 }  // namespace
 }  // namespace boneless
