@@ -4,12 +4,15 @@
 //   rig.decode(targets: float[F, M, 3], valid: bool[F, M] | None, threads=0) -> float32[F, V, 3]
 //       frames decoded in order by one decoder (warm start from the previous frame, as in playback)
 //   boneless.read_c3d(path) / read_bvh(path) -> (labels, points float32[F, N, 3], valid bool[F, N], rate)
+//       (the reader's warnings, e.g. a truncated file, issued as Python UserWarnings)
 //   boneless.read_mesh(path) -> (positions float32[V, 3], triangles uint32[T, 3])
 //   boneless.bake(mesh_path, markers: {name: vertex} | marker-map path, opt_fraction=0.03) -> Rig
 //   boneless.Clip(rig_path, clip_path, fps=0, frames="A:B", threads=0): the retargeted, decoded clip as
 //       `boneless export` plays it: frame_count, rate, targets(i) -> (float32[M, 3], bool[M]) (frames
 //       whose markers are all valid), positions(i)
-//   boneless.export(rig_path, clip_path, output, fps=0, keys=0, step=False) -> frames written
+//       warnings: the reader's and the clip's warnings (also issued as Python UserWarnings)
+//   boneless.export(rig_path, clip_path, output, fps=0, keys=0, step=False, frames="", threads=0) -> frames written
+//       (the clip's warnings issued as UserWarnings, as the CLI prints them)
 // Errors raise boneless.InputError with the same one-line message the CLI prints.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -23,6 +26,8 @@
 #include "core/error.h"
 #include "meshio/marker_map.h"
 #include "meshio/mesh_io.h"
+#include "mocap_io/bvh_stream.h"
+#include "mocap_io/c3d_stream.h"
 #include "mocap_io/marker_stream.h"
 #include "pipeline/clip_source.h"
 #include "pipeline/export.h"
@@ -44,6 +49,13 @@ FloatArray vec3_array(std::span<const Vec3f> v, std::size_t frames = 0) {
   return out;
 }
 
+// Each of a reader's or the clip's warnings (e.g. a truncated C3D) as a Python UserWarning; an
+// exception raised by a warnings filter ("error") propagates.
+void warn_all(const std::vector<std::string>& warnings, const std::string& prefix = "") {
+  for (const auto& w : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, (prefix + w).c_str(), 1) != 0) throw py::error_already_set();
+}
+
 py::tuple read_stream(const std::filesystem::path& path) {
   std::unique_ptr<mocap::MarkerStream> s = mocap::open_marker_stream(path);
   const std::size_t F = std::size_t(s->frame_count()), N = s->marker_count();
@@ -60,6 +72,8 @@ py::tuple read_stream(const std::filesystem::path& path) {
       for (std::size_t k = 0; k < N; ++k) v[f * N + k] = frame.valid[k] != 0;
     }
   }
+  if (auto* c3d = dynamic_cast<const mocap::C3dMarkerStream*>(s.get())) warn_all(c3d->reader().info().warnings, path.filename().string() + ": ");
+  if (auto* bvh = dynamic_cast<const mocap::BvhMarkerStream*>(s.get())) warn_all(bvh->reader().info().warnings, path.filename().string() + ": ");
   return py::make_tuple(s->labels(), points, valid, s->rate());
 }
 
@@ -127,8 +141,11 @@ class PyClip {
     request.threads = threads;
     clip_ = clip.string();
     request.upright = false;  // model space, as `boneless export` writes it
+    request.print_warnings = false;  // Python warnings instead (warn_all)
     source_ = pipeline::make_clip_source(request);
+    warn_all(source_->warnings());
   }
+  const std::vector<std::string>& warnings() const { return source_->warnings(); }
   std::size_t frame_count() const { return source_->frame_count(); }
   double rate() const { return source_->frame_rate(); }
   // The frame's marker targets as the decoder received them. The clip source hands out the held
@@ -218,20 +235,27 @@ PYBIND11_MODULE(boneless, m) {
            py::arg("clip"), py::arg("fps") = 0.0, py::arg("frames") = "", py::arg("threads") = 0u)
       .def_property_readonly("frame_count", &PyClip::frame_count)
       .def_property_readonly("rate", &PyClip::rate)
+      .def_property_readonly("warnings", &PyClip::warnings)
       .def("targets", &PyClip::targets, py::arg("frame"))
       .def("positions", &PyClip::positions, py::arg("frame"));
   m.def("export", [](const std::filesystem::path& rig, const std::filesystem::path& clip, const std::filesystem::path& out,
-                     double fps, std::size_t keys, bool step, const std::string& frames) {
+                     double fps, std::size_t keys, bool step, const std::string& frames, unsigned threads) {
         pipeline::ExportRequest request;
         request.playback.rig = rig;
         request.playback.clip = clip;
         request.playback.fps = fps;
         request.playback.frames = frames;
+        request.playback.threads = threads;
         request.output = out;
         request.keys = keys;
         request.step = step;
-        py::gil_scoped_release release;
-        return pipeline::export_clip(request).frames;
+        pipeline::ExportResult result;
+        {
+          py::gil_scoped_release release;
+          result = pipeline::export_clip(request);
+        }
+        warn_all(result.warnings);
+        return result.frames;
       }, py::arg("rig"), py::arg("clip"), py::arg("output"), py::arg("fps") = 0.0, py::arg("keys") = 0, py::arg("step") = false,
-      py::arg("frames") = "", "Writes the decoded clip as .pc2/.mdd/.usda/.glb (by extension), as `boneless export` does.");
+      py::arg("frames") = "", py::arg("threads") = 0u, "Writes the decoded clip as .pc2/.mdd/.usda/.glb (by extension), as `boneless export` does.");
 }

@@ -21,6 +21,9 @@ endfunction()
 foreach(folder layout core meshio assets mocap_io solver runtime offline eval pipeline cli)
   add_subdirectory(${folder})
 endforeach()
+if(BONELESS_BUILD_PYTHON)
+  add_subdirectory(python)  # python3 runs tests/python/test_bindings.py on the built module
+endif()
 if(BONELESS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)  # BENCHMARKS.md's commands run as written
 endif()

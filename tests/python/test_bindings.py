@@ -10,12 +10,14 @@ import subprocess
 import sys
 import tempfile
 import unittest
+import warnings
 
 import numpy as np
 
 import boneless
 
 EXE = os.environ.get("BONELESS_EXE", "boneless")
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA = os.environ.get("BONELESS_DATA") or os.environ.get("BONELESS_DEFAULT_DATA", "")
 REAL = "--real" in sys.argv
 
@@ -25,6 +27,15 @@ def run(*args):
     if r.returncode != 0:
         raise AssertionError(f"boneless {' '.join(map(str, args))} failed ({r.returncode}): {r.stderr}")
     return r
+
+
+def cli_error(*args):
+    """The one line `boneless ARGS` prints for a bad input (it must exit 2), without the prefix."""
+    r = subprocess.run([EXE, *map(str, args)], capture_output=True, text=True)
+    assert r.returncode == 2, f"boneless {' '.join(map(str, args))}: exit {r.returncode}: {r.stderr}"
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("boneless: "), r.stderr
+    return lines[0][len("boneless: "):]
 
 
 def read_pc2(path):
@@ -44,7 +55,7 @@ class Synthetic(unittest.TestCase):
         cls.dir = tempfile.mkdtemp(prefix="boneless_py_")
         cls.mesh = os.path.join(cls.dir, "h.glb")
         cls.markers = os.path.join(cls.dir, "h.markers.json")
-        run("generate", "humanoid", "--vertices", "3000", "-o", cls.mesh, "--markers", cls.markers)
+        run("generate", "humanoid", "--vertices", "5000", "-o", cls.mesh, "--markers", cls.markers)
         cls.rig_path = os.path.join(cls.dir, "h.rig")
         run("bake", cls.mesh, "--markers", cls.markers, "-o", cls.rig_path)
 
@@ -89,14 +100,46 @@ class Synthetic(unittest.TestCase):
             f.write(b"not a rig at all")
         with self.assertRaises(boneless.InputError) as caught:
             boneless.Rig.load(bad)
-        cli = subprocess.run([EXE, "inspect", bad], capture_output=True, text=True)
-        self.assertEqual(cli.returncode, 2)
-        self.assertIn(str(caught.exception), cli.stderr)
+        self.assertEqual(str(caught.exception), cli_error("inspect", bad))
+        self.assertTrue(issubclass(boneless.InputError, ValueError))
         rig = boneless.Rig.load(self.rig_path)
         with self.assertRaises(boneless.InputError):
             rig.decode(np.zeros((2, 1, 3), dtype=np.float32))
         with self.assertRaises(boneless.InputError):
+            rig.decode(np.zeros((2, len(rig.marker_names), 3), dtype=np.float32), np.ones((3, 1), dtype=bool))
+        # A corrupt C3D: the same line as the CLI's, from the same reader.
+        c3d = os.path.join(self.dir, "bad.c3d")
+        with open(c3d, "wb") as f:
+            f.write(b"\x02\x50" + b"\0" * 100)
+        with self.assertRaises(boneless.InputError) as caught:
+            boneless.read_c3d(c3d)
+        self.assertEqual(str(caught.exception), cli_error("inspect", c3d))
+        with self.assertRaises(boneless.InputError):
             boneless.read_c3d(os.path.join(self.dir, "missing.c3d"))
+        # A marker id past the mesh: bake's error, through Python as through the CLI.
+        markers = os.path.join(self.dir, "far.json")
+        with open(markers, "w") as f:
+            f.write('{"markers": [{"name": "A", "vertex": 99999999}]}')
+        with self.assertRaises(boneless.InputError) as caught:
+            boneless.bake(self.mesh, markers)
+        self.assertEqual(str(caught.exception), cli_error("bake", self.mesh, "--markers", markers, "-o",
+                                                          os.path.join(self.dir, "far.rig")))
+
+    def test_read_bvh_gives_joint_positions_by_forward_kinematics(self):
+        bvh = os.path.join(SOURCE, "fuzz", "seeds", "bvh", "tiny.bvh")
+        labels, points, valid, rate = boneless.read_bvh(bvh)
+        self.assertEqual(labels, ["Hips", "Spine"])
+        self.assertEqual(points.shape, (2, 2, 3))
+        self.assertTrue(valid.all())
+        self.assertAlmostEqual(rate, 1 / 0.033333, places=3)
+        # Frame 0: root at (0, 90, 0) unrotated, Spine 10 above it. Frame 1: root at (1, 90, 0)
+        # turned 5 degrees about Z, which swings Spine's offset (0, 10, 0); Spine's own 20 degrees
+        # turn only its End Site.
+        a = np.radians(5.0)
+        np.testing.assert_allclose(points[0], [[0, 90, 0], [0, 100, 0]], atol=1e-4)
+        np.testing.assert_allclose(points[1], [[1, 90, 0], [1 - 10 * np.sin(a), 90 + 10 * np.cos(a), 0]], atol=1e-4)
+        with self.assertRaises(boneless.InputError):
+            boneless.read_bvh(self.mesh)
 
 
 @unittest.skipUnless(REAL, "real-data test: run with --real")
@@ -130,6 +173,33 @@ class Clip85_02(unittest.TestCase):
         err = np.abs(decoded - exported).max() / diag
         print(f"85_02: {exported.shape[0]} frames x {exported.shape[1]} vertices, max |python - export| = {err:.2e} of the diagonal")
         self.assertLess(err, 1e-6)
+
+        # boneless.export writes what `boneless export` writes, byte for byte.
+        py_pc2 = os.path.join(d, "py.pc2")
+        self.assertEqual(boneless.export(rig_path, c3d, py_pc2, frames=frames, threads=2), exported.shape[0])
+        with open(py_pc2, "rb") as a, open(pc2, "rb") as b:
+            self.assertEqual(a.read(), b.read())
+
+        # A truncated copy: the reader's warning reaches Python as a UserWarning, and the clip
+        # holds the complete frames only.
+        with open(c3d, "rb") as f:
+            data = f.read()
+        cut = os.path.join(d, "85_02_cut.c3d")
+        with open(cut, "wb") as f:
+            f.write(data[: len(data) // 25])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            _, cut_points, _, _ = boneless.read_c3d(cut)
+        said = [str(w.message) for w in caught if "truncated" in str(w.message)]
+        self.assertEqual(len(said), 1, [str(w.message) for w in caught])
+        self.assertIn(f"file holds {cut_points.shape[0]} complete frames of the 810", said[0])
+        self.assertTrue(said[0].startswith("85_02_cut.c3d: "), said[0])
+        np.testing.assert_array_equal(cut_points, points[: cut_points.shape[0]])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            cut_clip = boneless.Clip(rig_path, cut, threads=2)
+        self.assertTrue(any("truncated" in str(w.message) for w in caught))
+        self.assertTrue(any("truncated" in w for w in cut_clip.warnings))
 
 
 if __name__ == "__main__":
