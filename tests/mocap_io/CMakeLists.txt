@@ -7,3 +7,5 @@ boneless_test(NAME mocap_io_bvh_real_test SOURCES bvh_real_test.cpp LIBS boneles
 boneless_test(NAME mocap_io_robustness_test SOURCES robustness_test.cpp LIBS boneless::mocap_io boneless::meshio boneless::assets)
 boneless_test(NAME mocap_io_retarget_test SOURCES retarget_test.cpp LIBS boneless::mocap_io boneless::meshio boneless::assets)
 boneless_test(NAME mocap_io_stream_test SOURCES stream_test.cpp LIBS boneless::mocap_io boneless::meshio boneless::assets)
+boneless_test(NAME mocap_io_qtm_protocol_test SOURCES qtm_protocol_test.cpp LIBS boneless::mocap_io)
+boneless_test(NAME mocap_io_live_stream_test SOURCES live_stream_test.cpp LIBS boneless::mocap_io)
