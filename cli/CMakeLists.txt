@@ -20,7 +20,8 @@ add_executable(boneless
   cmd_markers.cpp
   cmd_play.cpp
   cmd_render.cpp
-  cmd_segment.cpp)
+  cmd_segment.cpp
+  cmd_serve.cpp)
 target_include_directories(boneless PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(boneless PRIVATE
   boneless::core boneless::meshio boneless::assets boneless::mocap_io boneless::solver boneless::runtime
