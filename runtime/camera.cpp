@@ -25,6 +25,18 @@ Camera Camera::framing(const BoundingBox& box, float yaw, float pitch) {
   return c;
 }
 
+void Camera::follow(const BoundingBox& subject, float reference_height, float fill, float ease) {
+  if (subject.empty()) return;
+  const float h = std::max(reference_height, 1e-4f);
+  ease = std::clamp(ease, 0.0f, 1.0f);
+  target += ease * (subject.center() - target);
+  // At distance d the view is 2 d tan(fov/2) high at the target.
+  distance = h / (std::clamp(fill, 0.05f, 1.0f) * 2.0f * std::tan(0.5f * fov_y));
+  const float radius = std::max(0.5f * subject.diagonal(), 0.5f * h);
+  near_plane = std::min(std::max(distance - 4.0f * radius, distance * 0.01f), 0.1f * distance);
+  far_plane = distance + 20.0f * radius;
+}
+
 Vec3f Camera::eye() const {
   const float cp = std::cos(pitch), sp = std::sin(pitch);
   return target + distance * Vec3f(cp * std::sin(yaw), sp, cp * std::cos(yaw));

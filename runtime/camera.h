@@ -19,6 +19,11 @@ struct Camera {
   // where the whole box fits the vertical field of view with a margin. Empty box: unit box.
   static Camera framing(const BoundingBox& box, float yaw = 0.0f, float pitch = 0.25f);
 
+  // Keeps a moving subject framed (the player's follow mode): the target moves `ease` of the way
+  // toward the box's centre (1: at once; smaller values smooth the motion), and the distance
+  // makes `reference_height` (the subject's standing height) fill `fill` of the view's height.
+  void follow(const BoundingBox& subject, float reference_height, float fill = 0.7f, float ease = 1.0f);
+
   Vec3f eye() const;
   // World to camera (looking down -z in camera space).
   Mat4f view() const;

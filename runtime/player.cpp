@@ -231,6 +231,12 @@ PlaybackSummary Player::run() {
       camera = Camera::framing(bounding_box(current.positions), 0.5f, 0.3f);
       framed = true;
     }
+    if (options_.follow) {
+      const BoundingBox box = bounding_box(current.positions);
+      const bool first_follow = follow_height_ <= 0;
+      if (first_follow) follow_height_ = std::max(box.max.y() - box.min.y(), 0.25f * box.diagonal());
+      camera.follow(box, follow_height_, options_.follow_fill, first_follow ? 1.0f : 0.15f);
+    }
     // The first frames pay for lavapipe compiling its shader variants (a few hundred ms): the
     // schedule starts after them instead of running behind from the first frame on.
     if (options_.real_time && shown_ < options_.warmup_frames) rebase_ = true;

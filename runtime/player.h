@@ -34,6 +34,10 @@ struct PlayerOptions {
   std::size_t warmup_frames = 10;  // left out of the summary's timing statistics and
                                   // dropped_after_warmup; real time: the schedule starts after them
   std::optional<Camera> camera;   // default: framed on the source's bounds
+  // Follow the character: the camera's target eases toward each frame's centre and its distance
+  // makes the first frame's height fill `follow_fill` of the picture (a walk stays large and in view).
+  bool follow = false;
+  float follow_fill = 0.7f;
   // Called after each frame is drawn with its pixels (offscreen read-back): video / PNG output.
   std::function<void(std::size_t frame, const RgbaImage& pixels)> on_frame;
   // Called after each frame with (frames done, frames in the range).
@@ -68,6 +72,7 @@ class Player {
   bool paused_ = false, step_ = false, restart_ = false, quit_ = false, rebase_ = false;
   double smoothed_[5] = {0, 0, 0, 0, 0};
   std::size_t dropped_total_ = 0, shown_ = 0, range_ = 0;
+  float follow_height_ = 0;  // the subject's height on the first followed frame
 };
 
 }  // namespace boneless::runtime
