@@ -8,6 +8,7 @@ add_executable(boneless
   clip_options.cpp
   cmd_accuracy.cpp
   cmd_bake.cpp
+  cmd_bench.cpp
   cmd_contours.cpp cmd_fit_contours.cpp
   cmd_crossparam.cpp
   cmd_deform.cpp

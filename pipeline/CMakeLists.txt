@@ -3,6 +3,7 @@
 # sees mocap_io, solver and runtime together.
 add_library(boneless_pipeline STATIC
   bake.cpp
+  bench.cpp bench_report.cpp bench_plot.cpp
   clip_source.cpp
   export.cpp
   demo.cpp

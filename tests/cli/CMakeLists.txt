@@ -12,3 +12,11 @@ boneless_test(NAME cli_warnings_test SOURCES warnings_test.cpp
   LABELS cli)
 target_compile_definitions(cli_warnings_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
 add_dependencies(cli_warnings_test boneless)
+# `boneless bench` and `generate subdivide` (issue 24); the real case on MakeHuman + 85_02.
+boneless_test(NAME cli_bench_test SOURCES bench_cli_test.cpp
+  LIBS boneless::assets boneless::meshio boneless::mocap_io boneless::runtime nlohmann_json::nlohmann_json LABELS cli)
+target_compile_definitions(cli_bench_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
+add_dependencies(cli_bench_test boneless)
+boneless_test(NAME cli_bench_real_test SOURCES bench_cli_real_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli real)
+target_compile_definitions(cli_bench_real_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
+add_dependencies(cli_bench_real_test boneless)

@@ -8,3 +8,6 @@ boneless_test(NAME pipeline_export_test SOURCES export_test.cpp
   LIBS boneless::pipeline boneless::eval boneless::assets TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 target_compile_definitions(pipeline_export_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
 add_dependencies(pipeline_export_test boneless)
+# pipeline/bench (issue 24): the report's figures, bad options, the JSON round trip, the plot.
+boneless_test(NAME pipeline_bench_test SOURCES bench_test.cpp
+  LIBS boneless::pipeline boneless::eval boneless::assets)
