@@ -62,7 +62,12 @@ void parse_frame_range(const std::string& text, ClipSourceOptions& options) {
 
 ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesystem::path& clip,
                        ClipSourceOptions options)
-    : rig_(std::move(rig)), stream_(mocap::open_marker_stream(clip)), decoder_(rig_, options.decoder) {
+    : ClipSource(std::move(rig), mocap::open_marker_stream(clip), clip, std::move(options)) {}
+
+ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, std::unique_ptr<mocap::MarkerStream> stream,
+                       const std::filesystem::path& clip, ClipSourceOptions options)
+    : rig_(std::move(rig)), stream_(std::move(stream)), decoder_(rig_, options.decoder) {
+  live_ = dynamic_cast<const mocap::LiveMarkerStream*>(stream_.get());
   // The reader's own warnings first (a truncated file, a header that disagrees with its
   // parameters): every command that plays or exports the clip passes them on to the user.
   const std::vector<std::string>* reader_warnings = nullptr;
@@ -166,7 +171,7 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesy
     bounds_.max += pad;
     bounds_.min.y() = ground_;  // the player puts the floor at the bottom of the box
   }
-  records_.reserve(std::size_t(end_ - first_));
+  records_.reserve(std::size_t(std::min<std::int64_t>(end_ - first_, 1 << 16)));  // a live stream may be long
 }
 
 void ClipSource::retarget_frame(std::int64_t frame) {
@@ -207,6 +212,10 @@ void ClipSource::produce(std::size_t index, runtime::SourceFrame& out) {
   }
   out.timings_ms = {{"stream", stream_ms}, {"decode", report.ms_total}};
   DecodeRecord r{report.energy_opt, report.iterations, report.markers_free, report.fell_back};
+  if (live_) {
+    r.packet_to_frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - live_->last_arrival()).count();
+    out.timings_ms.push_back({"packet_to_frame", r.packet_to_frame_ms});
+  }
   if (index < records_.size())
     records_[index] = r;
   else {

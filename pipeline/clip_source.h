@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mocap_io/live_marker_stream.h"
 #include "mocap_io/marker_stream.h"
 #include "mocap_io/retarget.h"
 #include "runtime/frame_source.h"
@@ -42,6 +43,7 @@ struct DecodeRecord {
   int iterations = 0;
   std::uint32_t markers_free = 0;
   bool fell_back = false;
+  double packet_to_frame_ms = -1;  // live input: the packet's arrival to its decoded frame
 };
 
 // Parses "A:B" (0-based, B exclusive; either side may be empty) into the options' range.
@@ -55,6 +57,10 @@ class ClipSource : public runtime::FrameSource {
   // lacks are solved as free vertices every frame (listed in warnings()). Throws InputError
   // when no marker matches, or the clip is unreadable.
   ClipSource(std::shared_ptr<const solver::Rig> rig, const std::filesystem::path& clip, ClipSourceOptions options);
+  // The same over an open stream (live input: mocap::LiveMarkerStream); `name` stands for the
+  // clip file in messages ("127.0.0.1:22223"). Frame k of a live stream is the newest frame.
+  ClipSource(std::shared_ptr<const solver::Rig> rig, std::unique_ptr<mocap::MarkerStream> stream,
+             const std::filesystem::path& name, ClipSourceOptions options);
 
   std::size_t frame_count() const override { return count_; }
   double frame_rate() const override { return output_rate_; }
@@ -74,6 +80,8 @@ class ClipSource : public runtime::FrameSource {
   // the retargeter's. Commands print one line each to stderr and put them in their JSON reports.
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::vector<DecodeRecord>& records() const { return records_; }
+  // The live stream when the source reads one (its drop and latency statistics), else null.
+  const mocap::LiveMarkerStream* live() const { return live_; }
   const solver::Rig& rig() const { return *rig_; }
   std::size_t matched_markers() const { return matched_; }
 
@@ -82,6 +90,7 @@ class ClipSource : public runtime::FrameSource {
 
   std::shared_ptr<const solver::Rig> rig_;
   std::unique_ptr<mocap::MarkerStream> stream_;
+  const mocap::LiveMarkerStream* live_ = nullptr;
   std::unique_ptr<mocap::Retargeter> retargeter_;
   solver::Decoder decoder_;
   std::vector<int> binding_of_marker_;  // rig marker -> retargeter binding, or -1

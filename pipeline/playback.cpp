@@ -5,12 +5,16 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <thread>
 
 #include "core/error.h"
+#include "mocap_io/live_marker_stream.h"
+#include "mocap_io/qtm_protocol.h"
 #include "mocap_io/retarget.h"
+#include "mocap_io/tcp_socket.h"
 #include "runtime/texture.h"
 #include "solver/rig_file.h"
 
@@ -49,7 +53,24 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
   options.max_output_fps = request.max_fps;
   options.upright = request.upright;
   options.decoder.threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
-  auto source = std::make_unique<ClipSource>(rig, request.clip, options);
+  std::unique_ptr<ClipSource> source;
+  if (!request.live.empty()) {
+    if (!request.clip.empty())
+      throw InputError("--live", "", "give a clip file or --live, not both (" + request.clip.string() + ")");
+    std::string host;
+    int port = 0;
+    mocap::parse_host_port(request.live, mocap::qtm::kDefaultPort, host, port);
+    mocap::LiveOptions live;
+    // A live stream has no end: play --frames' end, else a day at 120 Hz (the window closes first).
+    live.frames = options.end_frame >= 0 ? options.end_frame : std::int64_t(24) * 3600 * 120;
+    auto stream = std::make_unique<mocap::LiveMarkerStream>(host, port, live);
+    std::fprintf(stderr, "live: %s, %zu markers at %.6g Hz\n", stream->source().c_str(), stream->marker_count(), stream->rate());
+    const std::string name = stream->source();
+    source = std::make_unique<ClipSource>(rig, std::move(stream), name, options);
+  } else {
+    if (request.clip.empty()) throw InputError("CLIP", "", "give a clip file (.c3d, .bvh) or --live HOST[:PORT]");
+    source = std::make_unique<ClipSource>(rig, request.clip, options);
+  }
   if (request.print_warnings)
     for (const auto& w : source->warnings()) std::fprintf(stderr, "boneless: warning: %s\n", w.c_str());
   return source;
@@ -89,7 +110,7 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   ro.vsync = request.vsync;
   ro.present = request.present;
   ro.wireframe = request.wireframe;
-  ro.title = "boneless - " + request.clip.filename().string();
+  ro.title = "boneless - " + (request.live.empty() ? request.clip.filename().string() : "live " + request.live);
   auto renderer = runtime::Renderer::create(request.target, request.width, request.height, ro);
   // A texture embedded in the source glTF/GLB travels inside the rig (its encoded bytes) and is
   // decoded from there; an external texture path is resolved relative to the rig's folder (so
@@ -108,6 +129,7 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   po.real_time = request.real_time;
   po.loop = request.loop;
   po.speed = request.speed;
+  po.follow = request.follow;
   po.overlay = request.overlay;
   po.on_frame = request.on_frame;
   po.on_progress = request.on_progress;
@@ -120,6 +142,18 @@ PlaybackResult run_playback(const PlaybackRequest& request, ClipSource& source) 
   std::fprintf(stderr, "%s", runtime::format_summary(result.summary).c_str());
   if (result.fell_back)
     std::fprintf(stderr, "boneless: warning: %zu frame(s) kept the last good pose (the solve failed)\n", result.fell_back);
+  if (const mocap::LiveMarkerStream* live = source.live()) {
+    const mocap::LiveStats s = live->stats();
+    std::vector<double> latency;
+    for (const DecodeRecord& r : source.records())
+      if (r.packet_to_frame_ms >= 0) latency.push_back(r.packet_to_frame_ms);
+    std::sort(latency.begin(), latency.end());
+    std::fprintf(stderr, "live: %llu frames received, %llu played, %llu dropped (newer ones arrived first), %llu reconnects; "
+                 "packet to decoded frame: median %.1f ms, max %.1f ms\n",
+                 (unsigned long long)s.received, (unsigned long long)s.delivered, (unsigned long long)s.dropped,
+                 (unsigned long long)s.reconnects, latency.empty() ? 0.0 : latency[latency.size() / 2],
+                 latency.empty() ? 0.0 : latency.back());
+  }
   if (!request.stats_json.empty())
     runtime::write_stats_json(request.stats_json, player.stats(), result.summary, source.warnings());
   return result;

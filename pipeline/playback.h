@@ -15,6 +15,9 @@ namespace boneless::pipeline {
 
 struct PlaybackRequest {
   std::filesystem::path rig, clip;
+  // "HOST[:PORT]": read the markers live from a Qualisys Track Manager real-time server (or
+  // `boneless serve`) instead of `clip`; frames counts the frames to play ("A:B" or ":B").
+  std::string live;
   runtime::RenderTarget target = runtime::RenderTarget::kWindow;
   std::uint32_t width = 1280, height = 720;
   std::string frames;           // "A:B" or ""
@@ -24,6 +27,7 @@ struct PlaybackRequest {
   bool vsync = true;
   runtime::WindowPresent present = runtime::WindowPresent::kAuto;
   bool wireframe = false;
+  bool follow = false;          // the camera follows the character (runtime::PlayerOptions::follow)
   std::string stats_json;       // per-frame statistics file, or ""
   std::optional<double> bvh_scale;  // BVH units -> model units
   std::string up_axis;          // "", "y", "+z", ...
