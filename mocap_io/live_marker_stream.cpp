@@ -37,6 +37,7 @@ LiveMarkerStream::LiveMarkerStream(std::string host, int port, LiveOptions optio
   session_ = open_session();
   labels_ = session_->parameters.labels;
   rate_ = session_->parameters.frequency;
+  axis_upwards_ = session_->parameters.axis_upwards;
   thread_ = std::thread([this] { receive_loop(); });
 }
 

@@ -59,6 +59,8 @@ class LiveMarkerStream : public MarkerStream {
   void read(std::int64_t frame, MarkerFrame& out) override;
 
   const std::string& source() const { return source_; }
+  // The server's up axis as it states it ("+Z"; QTM's <AxisUpwards>), "" when it does not.
+  const std::string& axis_upwards() const { return axis_upwards_; }
   LiveStats stats() const;
   // The QTM frame number of the last frame read.
   std::uint32_t last_frame_number() const { return last_number_; }
@@ -73,7 +75,7 @@ class LiveMarkerStream : public MarkerStream {
   std::string host_;
   int port_;
   LiveOptions options_;
-  std::string source_, units_ = "mm";
+  std::string source_, units_ = "mm", axis_upwards_;
   std::vector<std::string> labels_;
   double rate_ = 0;
 

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/axis.h"
 #include "core/error.h"
 #include "mocap_io/qtm_protocol.h"
 #include "mocap_io/retarget.h"
@@ -46,6 +47,9 @@ QtmReplayServer::QtmReplayServer(std::unique_ptr<MarkerStream> clip, std::string
   if (end_ <= first_) throw InputError(clip_name_, "", "no frames to serve (range " + std::to_string(first_) + ".." + std::to_string(end_) + ")");
   rate_ = options_.rate > 0 ? options_.rate : (clip_->rate() > 0 ? clip_->rate() : 30.0);
   if (auto m = meters_per_unit(clip_->units())) to_mm_ = *m * 1000.0;
+  // QTM states its up axis with the labels (<AxisUpwards>); a file does not, so it is detected
+  // once here and clients need not read frames ahead to find it.
+  axis_upwards_ = to_string(detect_up_axis(*clip_, 16));
 }
 
 QtmReplayServer::~QtmReplayServer() { stop(); }
@@ -151,6 +155,7 @@ void QtmReplayServer::serve_client(TcpSocket& client) {
       if (!general && !the3d) return send_error("Parse error");
       qtm::Parameters3d p;
       p.labels = clip_->labels();
+      p.axis_upwards = axis_upwards_;
       if (general) p.frequency = rate_;
       return client.send_all(qtm::encode_text_packet(PacketType::kXml, qtm::encode_parameters_xml(p)));
     }

@@ -66,6 +66,7 @@ class QtmReplayServer {
   std::string clip_name_;
   ReplayOptions options_;
   double rate_ = 30.0, to_mm_ = 1.0;
+  std::string axis_upwards_;  // "+Y", ...: sent in <The_3D><AxisUpwards>
   std::int64_t first_ = 0, end_ = 0;
   TcpListener listener_;
   std::atomic<bool> stop_{false};

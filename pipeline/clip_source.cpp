@@ -150,7 +150,7 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, std::unique_ptr<m
   }
   // Camera and ground: the box of the targets over a sample of the frames, padded by the
   // character's own size (markers sit on the skin, the mesh reaches past them).
-  const int samples = int(std::min<std::int64_t>(48, end_ - first_));
+  const int samples = int(std::min<std::int64_t>(live_ ? 1 : 48, end_ - first_));  // a live read waits for a frame
   for (int s = 0; s < samples; ++s) {
     std::int64_t f = first_ + (end_ - first_ - 1) * s / std::max(1, samples - 1);
     retargeter_->read(f, frame_);

@@ -64,6 +64,14 @@ std::unique_ptr<ClipSource> make_clip_source(const PlaybackRequest& request) {
     // A live stream has no end: play --frames' end, else a day at 120 Hz (the window closes first).
     live.frames = options.end_frame >= 0 ? options.end_frame : std::int64_t(24) * 3600 * 120;
     auto stream = std::make_unique<mocap::LiveMarkerStream>(host, port, live);
+    // A live frame has no future: no gap filling (it looks ahead), the server's stated up axis,
+    // and the alignment calibrated on the first live frame (the rig's stored frame belongs to
+    // the clip its map was made from).
+    options.retarget.max_gap = 0;
+    if (!options.retarget.up_axis)
+      if (auto up = parse_axis(stream->axis_upwards())) options.retarget.up_axis = *up;
+    options.stored_align_frame.reset();
+    if (!options.retarget.align_frame) options.retarget.align_frame = 0;
     std::fprintf(stderr, "live: %s, %zu markers at %.6g Hz\n", stream->source().c_str(), stream->marker_count(), stream->rate());
     const std::string name = stream->source();
     source = std::make_unique<ClipSource>(rig, std::move(stream), name, options);
