@@ -20,3 +20,8 @@ add_dependencies(cli_bench_test boneless)
 boneless_test(NAME cli_bench_real_test SOURCES bench_cli_real_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli real)
 target_compile_definitions(cli_bench_real_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
 add_dependencies(cli_bench_real_test boneless)
+# `map --scan` and the `--png` preview's content (decoded with stb_image) on generated data.
+boneless_test(NAME cli_map_test SOURCES map_test.cpp
+  LIBS boneless::assets boneless::meshio boneless::mocap_io nlohmann_json::nlohmann_json ${BONELESS_STB_LIBRARY} LABELS cli)
+target_compile_definitions(cli_map_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
+add_dependencies(cli_map_test boneless)

@@ -4,3 +4,5 @@ boneless_test(NAME eval_gltf_skinning_real_test SOURCES gltf_skinning_real_test.
 boneless_test(NAME eval_accuracy_test SOURCES accuracy_test.cpp LIBS boneless::eval boneless::assets nlohmann_json::nlohmann_json)
 boneless_test(NAME eval_accuracy_real_test SOURCES accuracy_real_test.cpp LIBS boneless::eval LABELS real)
 boneless_test(NAME eval_fold_count_test SOURCES fold_count_test.cpp LIBS boneless::eval boneless::assets)
+# A skinned character subdivided with its weights (eval/skinned_subdivision.h).
+boneless_test(NAME eval_skinned_subdivision_test SOURCES skinned_subdivision_test.cpp LIBS boneless::eval boneless::assets)
