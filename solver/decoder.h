@@ -23,19 +23,19 @@ namespace boneless::solver {
 class ArapSolver;
 
 // The energy the optimisation level and the full-resolution pass minimise (issue 15).
-// - kArap: as-rigid-as-possible at the optimisation level (factored once, rotations
+// - kArap (the default): as-rigid-as-possible at the optimisation level (factored once, rotations
 //   fitted per iteration, warm-started), the mean-value encoding replayed to full resolution
 //   for the detail, then ARAP iterations at full resolution (a factored global solve on meshes
 //   up to kArapFullMaxVertices; above that the G sweeps below). Rotation-aware: it does not fold
 //   where eq. 6.3's G has folds in its own minimum (the camel edit, CMU 85_02).
-// - kMeanValue (still the default, until the tests calibrated on it are moved over): eq. 6.3's G
-//   by Gauss-Newton at the optimisation level and G sweeps at full resolution (the chapter as
-//   written; sessions 1-6).
+// - kMeanValue: eq. 6.3's G by Gauss-Newton at the optimisation level and G sweeps at full
+//   resolution (the chapter as written; sessions 1-6; the default until issue 15: it folds on the
+//   camel edit, CesiumMan and 85_02 where kArap does not, and is about 3x faster).
 enum class ShapeEnergy : std::uint8_t { kArap, kMeanValue };
 
 struct DecoderSettings {
   unsigned threads = 1;  // total threads, the caller included (1 = no pool)
-  ShapeEnergy energy = ShapeEnergy::kMeanValue;
+  ShapeEnergy energy = ShapeEnergy::kArap;
   // kArap: local-global iterations at the optimisation level per frame (< 0: a budget of
   // kArapBudget vertex steps, 3 to 20) and at full resolution (< 0: kArapFullBudget vertex steps,
   // 2 to 16, on meshes up to kArapFullMaxVertices; 0: none).

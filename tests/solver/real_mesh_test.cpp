@@ -53,8 +53,9 @@ struct LargeEdit {
 };
 
 // The 90-degree limb edit of `rel` with 16 farthest-point markers, decoded with the player's
-// defaults; G bounded by g_bound, folds by the judge equal to the product's count.
-LargeEdit check_large_edit(const std::string& rel, double pivot, double g_bound) {
+// defaults (or `energy`); G bounded by g_bound, folds by the judge equal to the product's count.
+LargeEdit check_large_edit(const std::string& rel, double pivot, double g_bound,
+                           ShapeEnergy energy = DecoderSettings{}.energy) {
   LargeEdit e;
   Mesh mesh;
   const auto rig = bake_file(rel, 16, mesh);
@@ -62,6 +63,7 @@ LargeEdit check_large_edit(const std::string& rel, double pivot, double g_bound)
   DecoderSettings s;
   s.full_energy = true;
   s.threads = 2;
+  s.energy = energy;
   Decoder dec(rig, s);
   const FrameReport& r = dec.decode(targets);
   EXPECT_FALSE(r.fell_back) << r.reason;
@@ -76,8 +78,9 @@ LargeEdit check_large_edit(const std::string& rel, double pivot, double g_bound)
   e.folds = test::count_inverted(mesh.positions, dec.positions(), mesh.triangles);
   EXPECT_EQ(eval::FoldCounter(mesh.positions, mesh.triangles).inverted(dec.positions()).size(), e.folds)
       << "the product's fold count and the tests' judge disagree";
-  std::cout << "[ " << rel << " " << mesh.vertex_count() << " V, 16 markers, limb 90 deg ] mean-value G = " << e.g
-            << " (" << r.ms_total << " ms, " << r.iterations << " GN steps), Laplacian G = " << e.g_laplacian
+  std::cout << "[ " << rel << " " << mesh.vertex_count() << " V, 16 markers, limb 90 deg, "
+            << (energy == ShapeEnergy::kArap ? "ARAP" : "G") << " decode ] G = " << e.g << " (" << r.ms_total << " ms, "
+            << r.iterations << " steps), Laplacian G = " << e.g_laplacian
             << "; edge change " << e.ours.edge << " (Laplacian " << e.laplacian.edge << "), dihedral change "
             << e.ours.dihedral << " rad (Laplacian " << e.laplacian.dihedral << "); inverted " << e.folds << " of "
             << mesh.triangle_count() << "\n";
@@ -98,28 +101,20 @@ TEST(RealMesh, RigidMotionOpenCamelHead) {
   check_rigid("meshes/libigl-tutorial-data/camelhead.off");
 }
 
-// KNOWN FAILURE (README, "Known limits"): the bar is no inverted triangle. 3ab2a9d's decoder
-// inverted 3 (vertex-normal count) to 8 (the old local-frame count); issue 15's decoder in
-// progress inverts 0 by the judge (2026-12-21). Held at 3: more is a regression; once issue 15's
-// decoder is in, set the ceiling to 0 and this is the bar. G: 1.6e-4 at 3ab2a9d, 3.2e-4 with the
-// decoder in progress; bounded at 2x the larger. The shape metrics must beat the Laplacian's.
-constexpr std::size_t kCamelFoldCeiling = 5;
-// Edge-length change against the Laplacian's, also a known failure on the camel with the G decoder
-// (1.028x the Laplacian's on 2026-12-21): held at 1.05x; dihedral change 1.46x: held at 1.5x.
-constexpr double kCamelEdgeCeiling = 1.05;
-constexpr double kCamelDihedralCeiling = 1.5;
-
-TEST(RealMesh, LargeEditCamelFoldsKnownFailureHeldAtTodaysCeiling) {
+// The bar (issue 15): no inverted triangle, and edge-length and dihedral change below the
+// Laplacian's. Met by the default ARAP decode (2026-12-21: 0 inverted, edge change 0.41x and
+// dihedral change 0.64x the Laplacian's). Eq. 6.3's G decoder (kMeanValue, the default until
+// then) inverted 5 here, with edge change 1.03x and dihedral 1.46x the Laplacian's: switched back
+// to it, this test fails, and the second half shows G's folds are still there. G of the ARAP
+// result: 3.2e-4 (it does not minimise G); bounded at 2x.
+TEST(RealMesh, LargeEditCamelFlipsNothing) {
   BONELESS_REQUIRE_DATA("meshes/cgal/camel.off");
   const LargeEdit e = check_large_edit("meshes/cgal/camel.off", 0.4, 2.0 * 3.2e-4);
-  std::printf("[ KNOWN FAILURE ] camel limb edit: %zu inverted triangles (bar 0, ceiling %zu)\n", e.folds, kCamelFoldCeiling);
-  EXPECT_LE(e.folds, kCamelFoldCeiling) << "more inverted triangles than on 2026-12-21: a regression";
-  std::printf("[ KNOWN FAILURE ] camel limb edit: edge change %.4f against the Laplacian's %.4f (ceiling %.2fx)\n",
-              e.ours.edge, e.laplacian.edge, kCamelEdgeCeiling);
-  EXPECT_LE(e.ours.edge, kCamelEdgeCeiling * e.laplacian.edge);
-  std::printf("[ KNOWN FAILURE ] camel limb edit: dihedral change %.4f against the Laplacian's %.4f (ceiling %.2fx)\n",
-              e.ours.dihedral, e.laplacian.dihedral, kCamelDihedralCeiling);
-  EXPECT_LE(e.ours.dihedral, kCamelDihedralCeiling * e.laplacian.dihedral);
+  EXPECT_EQ(e.folds, 0u);
+  EXPECT_LT(e.ours.edge, e.laplacian.edge);
+  EXPECT_LT(e.ours.dihedral, e.laplacian.dihedral);
+  const LargeEdit g = check_large_edit("meshes/cgal/camel.off", 0.4, 2.0 * 3.2e-4, ShapeEnergy::kMeanValue);
+  EXPECT_GT(g.folds, 0u) << "eq. 6.3's G no longer folds the camel: the ARAP default may not be needed here";
 }
 
 TEST(RealMesh, LargeEditArmadillo) {

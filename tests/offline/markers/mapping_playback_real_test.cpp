@@ -6,9 +6,11 @@
 //     high, foot markers low, left markers on the body's left, right ones on its right.
 //   - MarkerJitterDecodesWithoutFolds: the baked body under marker targets jittered by up to
 //     kJitter of the height per coordinate decodes with no fall-back and no inverted triangle.
-//   - ClipFoldsKnownFailureHeldAtTodaysCeiling: the issue's bar (the clip through the retargeter
-//     and the decoder, every 3rd frame, no inverted triangle) is not met; a known failure, held
-//     at today's values (README, "Known limits").
+//   - ClipPlaysWithoutFoldsOrStretchKnownFailureOnTheRest: issue 15's bars on the clip through
+//     the retargeter's motion transfer and the default (ARAP) decoder, every 3rd frame: at most 2
+//     inverted triangles a frame and no edge stretched beyond 3x are met; no fold on 99 % of
+//     frames and no squash beyond 3x are not (a known failure held at today's values; README,
+//     "Known limits").
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "meshio/mesh_io.h"
 #include "mocap_io/marker_stream.h"
 #include "mocap_io/retarget.h"
+#include "eval/accuracy.h"
 #include "eval/fold_count.h"
 #include "support/fold_judge.h"
 #include "offline/markers/marker_mapping.h"
@@ -37,13 +40,14 @@ struct Scene {
   std::shared_ptr<const solver::Rig> rig;
 };
 
-Scene make_scene() {
+// The map fitted on `map_frame` (0: the first frame, as `boneless map` does without --scan).
+Scene make_scene(std::int64_t map_frame = 0) {
   Scene s;
   s.body = test::makehuman_body(read_mesh(test::data_file("human/makehuman_base.obj")));
   s.stream = mocap::open_marker_stream(test::data_file("c3d/cmu/85_02.c3d"));
   MappingOptions mo;
   mo.markers_up = mocap::detect_up_axis(*s.stream).vector().cast<float>();
-  const mocap::MarkerFrame first = s.stream->read(0);
+  const mocap::MarkerFrame first = s.stream->read(map_frame);
   s.map = map_markers(s.body, s.stream->labels(), first.positions, first.valid, mo);
   for (const MappedMarker& m : s.map.markers)
     if (m.used) s.bindings.push_back({m.name, m.vertex});
@@ -99,7 +103,6 @@ TEST(MappingPlaybackReal, MappedMarkersSitWhereTheBodyHasThem) {
 // Marker jitter: each coordinate moves uniformly within +-kJitter of the height (+-1 cm on a
 // 1.75 m subject: capture noise). Until 2026-12-21 the test drew within half of that.
 constexpr double kJitter = 0.006;
-constexpr std::size_t kJitterFoldCeiling = 5;
 
 TEST(MappingPlaybackReal, MarkerJitterDecodesWithoutFolds) {
   BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
@@ -123,63 +126,90 @@ TEST(MappingPlaybackReal, MarkerJitterDecodesWithoutFolds) {
       targets.push_back(s.body.positions[b.file_vertex] + Vec3f(float(amp * uniform()), float(amp * uniform()), float(amp * uniform())));
     const solver::FrameReport& r = decoder.decode(targets);
     EXPECT_FALSE(r.fell_back) << r.reason;
-    // KNOWN FAILURE (README, "Known limits"): at the full +-0.6 % the G decoder inverts 1-2
-    // triangles per trial, 5 in the worst of the 5 (2026-12-21; at half the noise it inverted none).
-    // Held at 5.
+    // The bar: none. Met by the default ARAP decode (2026-12-21: 0 in each trial); eq. 6.3's G
+    // decoder, the default before, inverted 1-2 per trial, 5 in the worst.
     const std::size_t judged = test::count_inverted(s.body.positions, decoder.positions(), s.body.triangles);
-    std::printf("[ KNOWN FAILURE ] jitter trial %d: %zu inverted triangles (bar 0, ceiling %zu)\n", trial, judged,
-                kJitterFoldCeiling);
-    EXPECT_LE(judged, kJitterFoldCeiling) << "trial " << trial;
+    std::printf("jitter trial %d: %zu inverted triangles (bar 0)\n", trial, judged);
+    EXPECT_EQ(judged, 0u) << "trial " << trial;
     EXPECT_EQ(folds.inverted(decoder.positions()).size(), judged) << "the product's count agrees with the judge";
   }
 }
 
-// KNOWN FAILURE (README, "Known limits"): the issue's bar is no inverted triangle in any played
-// frame. It is not met: the clip through the retargeter and the decoder with the player's
-// defaults, every 3rd frame, inverts triangles spread over the body (nearest markers CLAV, the
-// forehead, elbows, wrists and forearms). Asserted: no fall-back, the product's count (the
-// "folds" column) equals the tests' own judge frame by frame, and neither the worst frame nor the
-// mean per frame rises above today's values, the regression ceilings. When the shape-quality
-// work lowers them, lower the ceilings; at zero this is the bar itself.
-// Ceilings: 3ab2a9d's decoder, last measured with the old counter (15054c7): worst 126, mean
-// 50.2. With issue 15's decoder in progress and this counter (2026-12-21): worst 22 (frame
-// 456), mean 6.50 over 270 frames, the judge and the product agreeing on every frame. Lower the
-// ceilings to those once that decoder is in.
-// Today's values on main (eq. 6.3's G decoder, counted by the neighbour-vote judge, 2026-12-21):
-// worst 143 (frame 531), mean 50.64 per frame.
-constexpr std::size_t kClipWorstCeiling = 143;
-constexpr double kClipMeanCeiling = 50.64;
+// Issue 15's bars on the clip as the player plays it (the ARAP decode, the default, and the
+// retargeter's motion transfer onto the body's proportions, mocap_io/motion_transfer.h), every
+// 3rd frame of the whole clip: at most 2 inverted triangles on any frame, no triangle edge
+// stretched beyond 3x. Also asserted: no fall-back, the product's fold count (the "folds" column)
+// equals the tests' own judge frame by frame.
+// KNOWN FAILURE (README, "Known limits"): the issue also asks for no inverted triangle on 99 % of
+// frames and no edge squashed beyond 3x; neither is met. Held at today's values, the regression
+// ceilings (lower them when the work lowers them; at 1 % and 3x they are the bars themselves).
+// Before the transfer (the player's targets the subject's raw markers): every frame folded,
+// worst 143, mean 50.6 per frame (eq. 6.3's G), and an edge stretched 42x whatever the energy.
+constexpr double kClipFoldedShareCeiling = 0.12;  // 2026-12-21: 32 of 270 frames (11.9 %), worst 1
+constexpr double kClipSquashCeiling = 3.75;  // 2026-12-21: 3.74x (stretch 2.38x)
 
-TEST(MappingPlaybackReal, ClipFoldsKnownFailureHeldAtTodaysCeiling) {
-  BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
-  BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
-  const Scene s = make_scene();
+struct ClipStats {
+  std::size_t frames = 0, folded = 0, worst = 0, fell_back = 0, disagree = 0;
+  std::int64_t worst_frame = -1;
+  double stretch = 1, squash = 1;
+};
+
+// The frame `boneless map --scan 27` fits 85_02 on (README): the subject stands closest to the
+// body's rest pose there. On frame 0's map the transfer carries the map's misplaced markers
+// along (2026-12-21: 84 % of frames fold, an edge stretches 20x).
+constexpr std::int64_t kScanFrame = 75;
+
+ClipStats play_clip(const Scene& s, bool transfer, std::int64_t every) {
   solver::DecoderSettings ds;
   ds.threads = 2;
   solver::Decoder decoder(s.rig, ds);
-  mocap::Retargeter retarget(*s.stream, s.retarget_bindings);
+  mocap::RetargetOptions ro;
+  ro.transfer_motion = transfer;
+  ro.align_frame = kScanFrame;  // as the player aligns on the map's frame
+  mocap::Retargeter retarget(*s.stream, s.retarget_bindings, ro);
   const eval::FoldCounter folds(s.body.positions, s.body.triangles);
+  std::vector<Vec3d> rest(s.body.positions.size()), pose(rest.size());
+  for (std::size_t i = 0; i < rest.size(); ++i) rest[i] = s.body.positions[i].cast<double>();
   mocap::RetargetFrame frame;
-  std::size_t worst = 0, fell_back = 0, total = 0, frames = 0, disagree = 0;
-  std::int64_t worst_frame = -1;
-  for (std::int64_t f = 0; f < retarget.frame_count(); f += 3, ++frames) {
+  ClipStats c;
+  for (std::int64_t f = 0; f < retarget.frame_count(); f += every, ++c.frames) {
     retarget.read(f, frame);
-    fell_back += decoder.decode(frame.targets, frame.valid).fell_back ? 1 : 0;
+    c.fell_back += decoder.decode(frame.targets, frame.valid).fell_back ? 1 : 0;
     const std::size_t n = test::count_inverted(s.body.positions, decoder.positions(), s.body.triangles);
-    disagree += folds.inverted(decoder.positions()).size() != n ? 1 : 0;
-    total += n;
-    if (n > worst) worst = n, worst_frame = f;
+    c.disagree += folds.inverted(decoder.positions()).size() != n ? 1 : 0;
+    c.folded += n ? 1 : 0;
+    if (n > c.worst) c.worst = n, c.worst_frame = f;
+    for (std::size_t i = 0; i < pose.size(); ++i) pose[i] = decoder.positions()[i].cast<double>();
+    const eval::EdgeStretch es = eval::edge_stretch(rest, pose, s.body.triangles);
+    c.stretch = std::max(c.stretch, es.stretch);
+    c.squash = std::max(c.squash, es.squash);
   }
-  const double mean = double(total) / double(frames);
-  std::printf("[ KNOWN FAILURE ] 85_02 on the MakeHuman body, %zu frames: inverted triangles (bar 0) worst %zu of %zu "
-              "(frame %lld; ceiling %zu), mean %.2f per frame (ceiling %.2f)\n",
-              frames, worst, s.body.triangle_count(), static_cast<long long>(worst_frame), kClipWorstCeiling, mean,
-              kClipMeanCeiling);
-  ::testing::Test::RecordProperty("known_failure", "85_02 folds: worst " + std::to_string(worst));
-  EXPECT_EQ(fell_back, 0u);
-  EXPECT_EQ(disagree, 0u) << "the product's fold count and the tests' judge disagree";
-  EXPECT_LE(worst, kClipWorstCeiling) << "more folds than on 2026-12-21: a regression";
-  EXPECT_LE(mean, kClipMeanCeiling + 1e-9) << "more folds than on 2026-12-21: a regression";
+  return c;
+}
+
+TEST(MappingPlaybackReal, ClipPlaysWithoutFoldsOrStretchKnownFailureOnTheRest) {
+  BONELESS_REQUIRE_DATA("c3d/cmu/85_02.c3d");
+  BONELESS_REQUIRE_DATA("human/makehuman_base.obj");
+  const Scene s = make_scene(kScanFrame);
+  const ClipStats c = play_clip(s, true, 3);
+  const double share = double(c.folded) / double(c.frames);
+  std::printf("[ KNOWN FAILURE ] 85_02 on the MakeHuman body, motion transferred, %zu frames: %zu with inverted "
+              "triangles (%.1f %%; bar 1 %%, ceiling %.0f %%), worst %zu (frame %lld; bar 2), edge stretch %.2fx "
+              "(bar 3x), squash %.2fx (bar 3x, ceiling %.1fx)\n",
+              c.frames, c.folded, 100 * share, 100 * kClipFoldedShareCeiling, c.worst, static_cast<long long>(c.worst_frame),
+              c.stretch, c.squash, kClipSquashCeiling);
+  ::testing::Test::RecordProperty("known_failure", "85_02: " + std::to_string(c.folded) + " frames with folds");
+  EXPECT_EQ(c.fell_back, 0u);
+  EXPECT_EQ(c.disagree, 0u) << "the product's fold count and the tests' judge disagree";
+  EXPECT_LE(c.worst, 2u) << "the bar: at most 2 inverted triangles on any frame";
+  EXPECT_LE(c.stretch, 3.0) << "the bar: no edge stretched beyond 3x";
+  EXPECT_LE(share, kClipFoldedShareCeiling) << "more folded frames than on 2026-12-21: a regression";
+  EXPECT_LE(c.squash, kClipSquashCeiling) << "more squash than on 2026-12-21: a regression";
+  // The transfer switched off (the raw markers pinned): a few frames already stretch an edge far
+  // past the bar, the targets being another person's proportions.
+  const ClipStats raw = play_clip(s, false, 90);
+  std::printf("[ 85_02 raw markers ] %zu frames: edge stretch %.2fx, worst %zu inverted\n", raw.frames, raw.stretch, raw.worst);
+  EXPECT_GT(raw.stretch, 10.0);
 }
 
 }  // namespace
