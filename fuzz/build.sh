@@ -3,7 +3,7 @@
 # map), with clang, ASan and UBSan (findings abort):
 #   fuzz/build.sh [OUT_DIR]     -> OUT_DIR/{c3d,bvh,obj,ply,off,gltf,rig,marker_map}_fuzz (default build-fuzz/)
 # The same project (fuzz/CMakeLists.txt) is built by the test suite, whose `fuzz` label runs each
-# for a minute. Needs clang and libclang-rt-14-dev (scripts/install-deps.sh installs them).
+# for BONELESS_FUZZ_SECONDS (15 s by default; tests/fuzz/CMakeLists.txt). Needs clang and libclang-rt-14-dev (scripts/install-deps.sh installs them).
 # A long run, e.g. an hour on the C3D reader (the corpus folder is kept and grows):
 #   fuzz/run.sh build-fuzz/c3d_fuzz 3600 /tmp/c3d_corpus
 set -eu

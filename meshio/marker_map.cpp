@@ -20,6 +20,12 @@ MarkerMap parse_marker_map(std::string_view json, const std::string& file, std::
     std::string what = e.what();
     const auto colon = what.rfind(": ");
     throw InputError(file, at_byte(e.byte), "malformed JSON" + (colon == std::string::npos ? "" : what.substr(colon)));
+  } catch (const nlohmann::json::exception& e) {
+    // The parser throws more than parse_error: a number too large for a double ("1e8800") is
+    // out_of_range 406 (found by fuzz/marker_map_fuzz). Its text without the "[json.exception...]" tag.
+    std::string what = e.what();
+    const auto tag = what.find("] ");
+    throw InputError(file, "", "malformed JSON: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
   }
   if (!doc.is_object() || !doc.contains("markers") || !doc["markers"].is_array())
     throw InputError(file, "", "expected an object with a \"markers\" array");

@@ -24,6 +24,9 @@ endforeach()
 if(BONELESS_BUILD_PYTHON)
   add_subdirectory(python)  # python3 runs tests/python/test_bindings.py on the built module
 endif()
+if(BONELESS_BUILD_FUZZ)
+  add_subdirectory(fuzz)    # libFuzzer smoke runs, label fuzz
+endif()
 if(BONELESS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)  # BENCHMARKS.md's commands run as written
 endif()

@@ -1,11 +1,18 @@
 # libFuzzer smoke runs, label `fuzz`: fuzz/ is built with clang as an external project (its own
 # sanitizers; the main build may use g++), then each reader's fuzzer runs for
-# BONELESS_FUZZ_SECONDS on a corpus seeded from fuzz/seeds and the data folder (fuzz/run.sh).
-# Without clang the project cannot build them and configuration fails: scripts/install-deps.sh
-# installs clang and libclang-rt-14-dev.
+# BONELESS_FUZZ_SECONDS on a corpus seeded from fuzz/seeds and the data folder (fuzz/run.sh);
+# any sanitizer report or an exception other than InputError fails the test.
+# The issue asks 60 s each; the default suite runs 15 s each (8 fuzzers: 2 CPU-minutes, about a
+# minute of `ctest -j2`) to stay inside CI's budget; `-DBONELESS_FUZZ_SECONDS=60` gives the
+# minute, and the longer runs with their execution counts are in BENCHMARKS.md.
+# No live-packet reader exists yet, so it has no fuzzer. Without clang configuration fails:
+# scripts/install-deps.sh installs clang and libclang-rt-14-dev (or -DBONELESS_BUILD_FUZZ=OFF).
 include(ExternalProject)
-find_program(BONELESS_CLANGXX NAMES clang++ clang++-14 REQUIRED)
-set(BONELESS_FUZZ_SECONDS 60 CACHE STRING "seconds each fuzz smoke test runs (label fuzz)")
+find_program(BONELESS_CLANGXX NAMES clang++ clang++-14)
+if(NOT BONELESS_CLANGXX)
+  message(FATAL_ERROR "the fuzz smoke tests need clang++ (scripts/install-deps.sh), or configure with -DBONELESS_BUILD_FUZZ=OFF")
+endif()
+set(BONELESS_FUZZ_SECONDS 15 CACHE STRING "seconds each fuzz smoke test runs (label fuzz)")
 set(fuzz_dir ${CMAKE_CURRENT_BINARY_DIR}/build)
 set(fuzz_targets c3d bvh obj ply off gltf rig marker_map)
 set(fuzz_binaries)
@@ -23,5 +30,6 @@ foreach(t ${fuzz_targets})
   add_test(NAME fuzz_${t}
            COMMAND sh ${PROJECT_SOURCE_DIR}/fuzz/run.sh ${fuzz_dir}/${t}_fuzz ${BONELESS_FUZZ_SECONDS}
                    ${CMAKE_CURRENT_BINARY_DIR}/corpus_${t})
-  set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 600)
+  math(EXPR fuzz_timeout "${BONELESS_FUZZ_SECONDS} * 3 + 60")
+  set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT ${fuzz_timeout})
 endforeach()

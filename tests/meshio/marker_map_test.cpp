@@ -49,6 +49,10 @@ TEST(MarkerMap, DefectsAreClearErrors) {
   EXPECT_FALSE(error_of("{\"markers\": {}}").empty());
   EXPECT_FALSE(error_of("[]").empty());
   EXPECT_FALSE(error_of("").empty());
+  // Found by fuzz/marker_map_fuzz: a number past a double's range made the JSON parser throw
+  // out_of_range, which escaped as a crash instead of a one-line error.
+  EXPECT_NE(error_of("888888888e8800wwww").find("number overflow"), std::string::npos);
+  EXPECT_NE(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 1e99999}]}").find("malformed JSON"), std::string::npos);
   EXPECT_EQ(error_of("{\"markers\": [{\"name\": \"A\", \"vertex\": 150}]}", std::nullopt), "");
   EXPECT_THROW(read_marker_map("/nonexistent/m.json"), InputError);
   const std::string one = "{\"markers\": [{\"name\": \"A\", \"vertex\": 1}], ";
