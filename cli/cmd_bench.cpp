@@ -56,6 +56,9 @@ Registration reg{{"bench", "Frame-time benchmark of a rig on a clip: per-frame d
                     sub.add_option("--baseline", b.baseline,
                                    "arap: eval's own ARAP (Sorkine & Alexa) with the same time per frame; laplacian: the "
                                    "linear Laplacian baseline");  // checked by run_bench: one line
+                    sub.add_flag("--no-transfer", [o](std::int64_t) { o->bench.transfer_motion = false; },
+                                 "C3D: pin the character to the subject's marker positions instead of carrying the motion "
+                                 "to its proportions");
                     sub.add_flag("--render", b.render, "also time an offscreen Vulkan render of every frame");
                     sub.add_option("--size", o->size, "render size WxH (1280x720)");
                     sub.add_flag("--json", o->json, "print the report JSON instead of the text summary");

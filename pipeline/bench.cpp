@@ -42,6 +42,13 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
+// CPU time of the whole process (all its threads), ms.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
 // The stream label that names a rig marker: exact, else after a "Subject:" prefix, else
 // case-insensitive (the rule ClipSource binds by, so bench decodes what `play` shows).
 std::string after_prefix(const std::string& label) {
@@ -65,6 +72,7 @@ struct Targets {
   std::vector<std::vector<Vec3f>> targets;
   std::vector<std::vector<std::uint8_t>> valid;
   std::size_t matched = 0;
+  bool motion_transfer = false;
   double rate = 0;
   BoundingBox box;
   std::vector<std::string> warnings;
@@ -116,8 +124,11 @@ Targets retarget_clip(const solver::Rig& rig, const BenchOptions& options) {
   if (auto* bvh = dynamic_cast<mocap::BvhMarkerStream*>(stream.get())) {
     ro.align_keep = 0.6;
     anchors = mocap::bind_to_skin(*bvh, std::move(anchors), ro);
+  } else {
+    ro.transfer_motion = options.transfer_motion;
   }
   mocap::Retargeter retargeter(*stream, std::move(anchors), ro);
+  t.motion_transfer = retargeter.motion_transfer() != nullptr;
   for (const auto& w : retargeter.warnings()) t.warnings.push_back(w);
   const std::int64_t first = std::min<std::int64_t>(range.first_frame, n);
   const std::int64_t end = range.end_frame < 0 ? n : std::min<std::int64_t>(range.end_frame, n);
@@ -221,9 +232,10 @@ double median_of(std::vector<double> v) {
 using Solve = std::function<std::span<const Vec3d>(std::size_t index, BenchFrame& frame)>;
 
 void finish_config(BenchConfig& c) {
-  std::vector<double> total, render;
+  std::vector<double> total, render, cpu;
   for (const BenchFrame& f : c.frames) {
     total.push_back(f.ms.total);
+    cpu.push_back(f.cpu_ms);
     if (f.render_ms >= 0) render.push_back(f.render_ms);
     for (int s = 0; s < kStageCount; ++s) {
       double* slot[] = {&c.stage_mean_ms.place, &c.stage_mean_ms.coarse, &c.stage_mean_ms.optimise,
@@ -247,6 +259,7 @@ void finish_config(BenchConfig& c) {
     *v /= n;
   c.decode_ms = summarise(total);
   c.render_ms = summarise(render);
+  c.cpu_ms = summarise(cpu);
 }
 
 std::string now_utc() {
@@ -358,6 +371,7 @@ BenchReport run_bench(const BenchOptions& o) {
   r.clip_rate = t.rate;
   r.warmup = o.warmup;
   r.repeat = o.repeat;
+  r.motion_transfer = t.motion_transfer;
   r.decoder_energy = solver::DecoderSettings{}.energy == solver::ShapeEnergy::kArap ? "arap" : "mean-value";
   r.baseline = o.baseline;
   r.render = o.render;
@@ -396,6 +410,7 @@ BenchReport run_bench(const BenchOptions& o) {
   // judged and the render timed on the first pass.
   auto run_config = [&](BenchConfig& c, const Solve& solve, const std::function<void()>& reset) {
     std::vector<std::vector<StageMs>> passes(n);
+    std::vector<std::vector<double>> cpu(n);
     c.frames.resize(n);
     for (std::size_t i = 0; i < warm; ++i) {
       BenchFrame scratch;
@@ -408,7 +423,9 @@ BenchReport run_bench(const BenchOptions& o) {
       for (std::size_t i = 0; i < n; ++i) {
         BenchFrame& f = c.frames[i];
         BenchFrame timed;
+        const double cpu0 = process_cpu_ms();
         const std::span<const Vec3d> welded = solve(i, timed);
+        cpu[i].push_back(process_cpu_ms() - cpu0);
         timed.ms.other = std::max(0.0, timed.ms.total - (timed.ms.place + timed.ms.coarse + timed.ms.optimise +
                                                         timed.ms.fine + timed.ms.energy));
         passes[i].push_back(timed.ms);
@@ -443,6 +460,7 @@ BenchReport run_bench(const BenchOptions& o) {
       ms.place = stage(&StageMs::place), ms.coarse = stage(&StageMs::coarse), ms.optimise = stage(&StageMs::optimise);
       ms.fine = stage(&StageMs::fine), ms.energy = stage(&StageMs::energy), ms.other = stage(&StageMs::other);
       ms.total = stage(&StageMs::total);
+      c.frames[i].cpu_ms = median_of(cpu[i]);
     }
     c.rss_mb = resident_mb();
     finish_config(c);

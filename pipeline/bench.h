@@ -29,6 +29,9 @@ struct BenchOptions {
   std::optional<double> bvh_scale;
   std::string up_axis;
   std::optional<std::int64_t> align_frame;
+  // A C3D clip's skin markers carried to the character's proportions (mocap::RetargetOptions::
+  // transfer_motion), as the player does them; BVH joints never.
+  bool transfer_motion = true;
   // Called with the fraction of the whole job done (0..1), from the calling thread.
   std::function<void(double)> progress;
 };
@@ -48,6 +51,7 @@ struct BenchFrame {
   std::int64_t clip_frame = 0;
   StageMs ms;                    // median over the repeats (each stage and the total separately)
   double render_ms = -1;         // offscreen draw, -1 when not rendered
+  double cpu_ms = 0;             // process CPU time (every thread) of the decode, median over the repeats
   std::uint32_t markers_invalid = 0;  // rig markers without a valid target this frame
   std::size_t folds = 0;         // triangles inverted (eval/fold_count.h), file mesh
   double stretch = 1, squash = 1;    // eval::edge_stretch, welded mesh
@@ -69,6 +73,7 @@ struct BenchConfig {
   std::vector<BenchFrame> frames;
   Summary decode_ms;             // of frames[].ms.total
   Summary render_ms;             // of frames[].render_ms (all 0 without --render)
+  Summary cpu_ms;                // of frames[].cpu_ms: steadier than wall time on a loaded machine
   StageMs stage_mean_ms;         // mean per stage over the frames
   std::vector<double> repeat_median_ms;  // median decode time of each timed pass
   double setup_ms = 0;           // building the decoder / factoring the baseline
@@ -95,6 +100,7 @@ struct BenchReport {
   double clip_rate = 0;
   int warmup = 0, repeat = 1;
   std::string decoder_energy;    // "arap" or "mean-value": the decoder's default energy
+  bool motion_transfer = false;  // the retargeter carried the markers to the character's proportions
   std::string baseline;          // "", "arap" or "laplacian"
   std::string baseline_impl;     // which implementation, in words (e.g. eval's own ARAP, not CGAL)
   std::string baseline_budget;   // how the baseline's time per frame was set

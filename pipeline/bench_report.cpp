@@ -44,6 +44,7 @@ json config_json(const BenchConfig& c) {
   for (int k = 0; k < kStageCount; ++k)
     column((std::string(kStageNames[k]) + "_ms").c_str(), [k](const BenchFrame& f) { return json(stage_value(f.ms, k)); });
   column("render_ms", [](const BenchFrame& f) { return json(f.render_ms); });
+  column("cpu_ms", [](const BenchFrame& f) { return json(f.cpu_ms); });
   column("markers_invalid", [](const BenchFrame& f) { return json(f.markers_invalid); });
   column("folds", [](const BenchFrame& f) { return json(f.folds); });
   column("stretch", [](const BenchFrame& f) { return finite_or_null(f.stretch); });
@@ -58,6 +59,7 @@ json config_json(const BenchConfig& c) {
           {"rss_mb", c.rss_mb},
           {"decode_ms", summary_json(c.decode_ms)},
           {"render_ms", summary_json(c.render_ms)},
+          {"cpu_ms", summary_json(c.cpu_ms)},
           {"stage_mean_ms", stages_json(c.stage_mean_ms)},
           {"repeat_median_ms", c.repeat_median_ms},
           {"shape",
@@ -131,6 +133,7 @@ std::string bench_report_json(const BenchReport& r) {
   j["warmup"] = r.warmup;
   j["repeat"] = r.repeat;
   j["decoder"] = {{"energy", r.decoder_energy}};
+  j["retarget"] = {{"motion_transfer", r.motion_transfer}};
   j["baseline"] = r.baseline.empty() ? json(nullptr)
                                      : json{{"method", r.baseline}, {"implementation", r.baseline_impl}, {"budget", r.baseline_budget}};
   j["render"] = r.render ? json{{"width", r.width}, {"height", r.height}} : json(nullptr);
@@ -179,6 +182,10 @@ BenchReport parse_bench_report(std::string_view text, const std::string& file) {
   r.warmup = int(rd.num(j, "warmup", ""));
   r.repeat = int(rd.num(j, "repeat", ""));
   r.decoder_energy = rd.str(rd.at(j, "decoder", ""), "energy", "decoder");
+  if (const json& mt = rd.at(rd.at(j, "retarget", ""), "motion_transfer", "retarget"); mt.is_boolean())
+    r.motion_transfer = mt.get<bool>();
+  else
+    throw InputError(file, "retarget.motion_transfer", "expected true or false");
   if (const json& b = rd.at(j, "baseline", ""); !b.is_null()) {
     r.baseline = rd.str(b, "method", "baseline");
     r.baseline_impl = rd.str(b, "implementation", "baseline");
@@ -208,6 +215,7 @@ BenchReport parse_bench_report(std::string_view text, const std::string& file) {
     c.rss_mb = rd.num(cj, "rss_mb", where);
     c.decode_ms = rd.summary(rd.at(cj, "decode_ms", where), where + ".decode_ms");
     c.render_ms = rd.summary(rd.at(cj, "render_ms", where), where + ".render_ms");
+    c.cpu_ms = rd.summary(rd.at(cj, "cpu_ms", where), where + ".cpu_ms");
     c.stage_mean_ms = rd.stages(rd.at(cj, "stage_mean_ms", where), where + ".stage_mean_ms");
     for (const json& v : rd.arr(cj, "repeat_median_ms", where, std::size_t(-1))) c.repeat_median_ms.push_back(v.get<double>());
     const json& shape = rd.at(cj, "shape", where);
@@ -241,6 +249,7 @@ BenchReport parse_bench_report(std::string_view text, const std::string& file) {
     column("energy_ms", [](BenchFrame& f, double v) { f.ms.energy = v; });
     column("other_ms", [](BenchFrame& f, double v) { f.ms.other = v; });
     column("render_ms", [](BenchFrame& f, double v) { f.render_ms = v; });
+    column("cpu_ms", [](BenchFrame& f, double v) { f.cpu_ms = v; });
     column("markers_invalid", [](BenchFrame& f, double v) { f.markers_invalid = std::uint32_t(v); });
     column("folds", [](BenchFrame& f, double v) { f.folds = std::size_t(v); });
     column("stretch", [](BenchFrame& f, double v) { f.stretch = v; });
@@ -264,10 +273,10 @@ BenchReport parse_bench_report(std::string_view text, const std::string& file) {
 std::string bench_report_text(const BenchReport& r) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%s on %s: frames %lld:%lld (%lld), %zu vertices, %zu markers (%zu in the clip); decoder energy %s\n",
+  std::snprintf(line, sizeof line, "%s on %s: frames %lld:%lld (%lld), %zu vertices, %zu markers (%zu in the clip); decoder energy %s%s\n",
                 r.rig.c_str(), r.clip.c_str(), static_cast<long long>(r.first_frame), static_cast<long long>(r.end_frame),
                 static_cast<long long>(r.end_frame - r.first_frame), r.vertices, r.markers, r.matched_markers,
-                r.decoder_energy.c_str());
+                r.decoder_energy.c_str(), r.motion_transfer ? ", motion transfer" : "");
   out += line;
   std::snprintf(line, sizeof line, "machine: %s, %u cores; load %.2f %.2f %.2f at start, %.2f %.2f %.2f at end; %s%s\n",
                 r.machine.cpu_model.c_str(), r.machine.cores, r.machine.load_start[0], r.machine.load_start[1],
@@ -279,9 +288,9 @@ std::string bench_report_text(const BenchReport& r) {
     const StageMs& s = c.stage_mean_ms;
     std::snprintf(line, sizeof line,
                   "%-9s %2u thr: median %.2f ms, p95 %.2f, p99 %.2f, max %.2f; stages place %.2f coarse %.2f optimise %.2f "
-                  "fine %.2f energy %.2f other %.2f; %.0f MB\n",
+                  "fine %.2f energy %.2f other %.2f; CPU median %.2f ms; %.0f MB\n",
                   c.method.c_str(), c.threads, c.decode_ms.median, c.decode_ms.p95, c.decode_ms.p99, c.decode_ms.max, s.place,
-                  s.coarse, s.optimise, s.fine, s.energy, s.other, c.rss_mb);
+                  s.coarse, s.optimise, s.fine, s.energy, s.other, c.cpu_ms.median, c.rss_mb);
     out += line;
     std::snprintf(line, sizeof line,
                   "          shape: folds max %zu, mean %.2f, in %zu frames; stretch %.3fx, squash %.3fx; edge change %.4f, "

@@ -121,6 +121,7 @@ TEST(Bench, ReportFiguresAreConsistent) {
     EXPECT_GE(c.decode_ms.p95, c.decode_ms.median);
     EXPECT_GE(c.decode_ms.p99, c.decode_ms.p95);
     EXPECT_GE(c.decode_ms.max, c.decode_ms.p99);
+    EXPECT_GE(c.cpu_ms.p95, c.cpu_ms.median);
     EXPECT_GT(c.rss_mb, 0);
     double stages = 0, total = 0;
     for (std::size_t i = 0; i < c.frames.size(); ++i) {
@@ -139,6 +140,7 @@ TEST(Bench, ReportFiguresAreConsistent) {
       EXPECT_GE(f.edge_change, 0.0);
       EXPECT_GE(f.dihedral_change, 0.0);
       EXPECT_FALSE(f.fell_back);
+      EXPECT_GT(f.cpu_ms, 0.0);
       const std::uint32_t expected_lost = std::uint32_t(lost(0, f.clip_frame)) + std::uint32_t(lost(2, f.clip_frame));
       EXPECT_EQ(f.markers_invalid, expected_lost) << "frame " << i;
     }
