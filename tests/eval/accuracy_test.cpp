@@ -4,52 +4,28 @@
 // the JSON fields the issue asks for.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/error.h"
 #include "meshio/gltf_io.h"
 #include "assets/shapes.h"
 #include "eval/accuracy.h"
 #include "solver/rig.h"
+#include "support/bending_capsule.h"
 
 namespace boneless::eval {
 namespace {
 
-// Capsule of height 2 along +y; joint 0 at the origin, joint 1 at y = 1, weights blending over
-// y in [0.7, 1.3]. The animation rotates joint 1 about z by `angle` at t = 1 (LINEAR from 0).
-GltfAsset bending_capsule(double angle_deg) {
-  GltfAsset a;
-  a.mesh = make_capsule(0.25f, 2.0f, 16, 24, 4);
-  a.nodes.resize(3);
-  a.nodes[0].mesh = 0;
-  a.nodes[0].skin = 0;
-  a.nodes[1].children = {2};
-  a.nodes[2].parent = 1;
-  a.nodes[2].translation = Vec3d(0, 1, 0);
-  a.mesh_node = 0;
-  a.scene_roots = {0, 1};
-  GltfSkin skin;
-  skin.joints = {1, 2};
-  Mat4d ib = Mat4d::Identity();
-  ib(1, 3) = -1;
-  skin.inverse_bind_matrices = {Mat4d::Identity(), ib};
-  a.skins = {skin};
-  for (const Vec3f& p : a.mesh.positions) {
-    const float w1 = std::clamp((p.y() - 0.7f) / 0.6f, 0.0f, 1.0f);
-    a.joints.push_back({0, 1, 0, 0});
-    a.weights.push_back({1 - w1, w1, 0, 0});
-  }
-  const double h = 0.5 * angle_deg * M_PI / 180.0;
-  GltfSampler s;
-  s.input = {0, 1};
-  s.output = {0, 0, 0, 1, 0, 0, float(std::sin(h)), float(std::cos(h))};
-  s.components = 4;
-  GltfAnimation anim;
-  anim.samplers = {s};
-  anim.channels = {GltfChannel{0, 2, GltfPath::kRotation}};
-  a.animations = {anim};
-  return a;
-}
+using test::bending_capsule;
+
+// Bounds on the decoder's error for the 70 degree bend with 16 markers: twice the values
+// measured on 2026-12-21 (printed by the test: mean 0.41 %, max 3.8 % of the height, the
+// Laplacian baseline 0.67 % and 6.3 %). Not moving at all is 57 % at the tip.
+constexpr double kBentMaxPct = 7.5, kBentMeanPct = 0.82;
 
 TEST(Accuracy, StillAnimationIsReproducedExactly) {
   const GltfAsset a = bending_capsule(0.0);
@@ -66,24 +42,95 @@ TEST(Accuracy, StillAnimationIsReproducedExactly) {
   EXPECT_EQ(r.frames_fell_back, 0u);
 }
 
+// The capsule's pose at time t, computed here from the rest position alone (the weights depend
+// on y only): joint 1 turns by t * angle about z around (0, 1, 0) (LINEAR rotation keys are
+// slerped: the angle grows linearly), joint 0 stays; linear blend of the two.
+Vec3d bent(const Vec3d& p, double angle_deg, double t) {
+  const double w1 = std::clamp((p.y() - 0.7) / 0.6, 0.0, 1.0);
+  const Vec3d c(0, 1, 0);
+  const Vec3d turned = Eigen::AngleAxisd(t * angle_deg * M_PI / 180.0, Vec3d::UnitZ()) * (p - c) + c;
+  return (1 - w1) * p + w1 * turned;
+}
+
+// An extra baseline built from this file's own skinning: `shift` added to every vertex of its
+// independently computed truth, or the rest pose when `rest` is set. Times follow the frames
+// (fps 4 over [0, 1]).
+ExtraBaseline own_pose(double angle_deg, Vec3d shift, bool rest) {
+  ExtraBaseline e;
+  e.name = "own";
+  e.make = [=](const solver::Rig& rig, std::span<const std::uint8_t>) -> BaselineSolve {
+    auto frame = std::make_shared<int>(0);
+    const std::vector<Vec3d> restpos = rig.welded_positions;
+    return [=](std::span<const Vec3f>) {
+      const double t = double((*frame)++) / 4.0;
+      std::vector<Vec3d> x(restpos.size());
+      for (std::size_t w = 0; w < x.size(); ++w) x[w] = rest ? restpos[w] : bent(restpos[w], angle_deg, t) + shift;
+      return x;
+    };
+  };
+  return e;
+}
+
+TEST(Accuracy, HarnessErrorAgreesWithAnIndependentRecomputation) {
+  AccuracyOptions opt;
+  opt.markers = 16;
+  opt.fps = 4;
+  opt.laplacian = false;
+  const double angle = 70;
+  // The harness's truth against this file's: a baseline returning our pose has no error.
+  opt.extra = own_pose(angle, Vec3d::Zero(), false);
+  const AccuracyReport exact = run_accuracy(bending_capsule(angle), opt, "capsule");
+  ASSERT_EQ(exact.frames.size(), 5u);
+  EXPECT_LT(exact.extra.max_error_pct, 1e-4);
+  // Every vertex 5 cm off: mean and max are both 0.05 / 2.5 = 2 % of the height in every frame.
+  opt.extra = own_pose(angle, Vec3d(0.03, 0.0, -0.04), false);
+  const AccuracyReport shifted = run_accuracy(bending_capsule(angle), opt, "capsule");
+  for (const FrameAccuracy& f : shifted.frames) {
+    EXPECT_NEAR(f.extra.mean_pct, 2.0, 1e-4) << f.time;
+    EXPECT_NEAR(f.extra.max_pct, 2.0, 1e-4) << f.time;
+  }
+  // Not moving at all: the error is the pose's own displacement, frame by frame.
+  opt.extra = own_pose(angle, Vec3d::Zero(), true);
+  const AccuracyReport still = run_accuracy(bending_capsule(angle), opt, "capsule");
+  const Mesh capsule = make_capsule(0.25f, 2.0f, 16, 24, 4);
+  for (const FrameAccuracy& f : still.frames) {
+    double mx = 0, sum = 0;
+    std::set<std::array<float, 3>> seen;  // welded: each distinct position once
+    for (const Vec3f& p : capsule.positions) {
+      if (!seen.insert({p.x(), p.y(), p.z()}).second) continue;
+      const double d = (bent(p.cast<double>(), angle, f.time) - p.cast<double>()).norm();
+      mx = std::max(mx, d);
+      sum += d;
+    }
+    EXPECT_NEAR(f.extra.max_pct, 100.0 * mx / 2.5, 1e-3) << f.time;
+    EXPECT_NEAR(f.extra.mean_pct, 100.0 * sum / double(seen.size()) / 2.5, 1e-3) << f.time;
+  }
+  // The tip moves 2 sin(35 deg) * 1.25 = 1.43 units at 70 degrees: 57 % of the height.
+  EXPECT_NEAR(still.frames.back().extra.max_pct, 100.0 * 2 * std::sin(35 * M_PI / 180) * 1.25 / 2.5, 0.5);
+}
+
 TEST(Accuracy, ErrorGrowsWithTheBendAndIsMeasuredAgainstTheTruth) {
   AccuracyOptions opt;
   opt.markers = 16;
   opt.fps = 4;
+  opt.extra = own_pose(70, Vec3d::Zero(), true);
   const AccuracyReport small = run_accuracy(bending_capsule(20), opt, "capsule");
   const AccuracyReport large = run_accuracy(bending_capsule(70), opt, "capsule");
   // The first frame is the rest pose: exact. Later frames bend: the truth moves, markers follow.
   EXPECT_LT(small.frames.front().boneless.max_pct, 1e-4);
   EXPECT_GT(large.frames.back().laplacian.mean_pct, small.frames.back().laplacian.mean_pct);
-  EXPECT_GT(large.frames.back().laplacian.mean_pct, 0.01);
-  // Neither method can be worse than not moving at all by more than the motion itself: the
-  // tip moves about 1.2 units (48 % of height) at 70 degrees.
-  EXPECT_LT(large.boneless.max_error_pct, 48.0);
+  EXPECT_GT(large.frames.back().boneless.max_pct, small.frames.back().boneless.max_pct);
   EXPECT_GT(large.frames.back().truth_energy, 0.0);  // the bend changes the local shape
-  for (const FrameAccuracy& f : large.frames) {
-    EXPECT_LE(f.boneless.mean_pct, f.boneless.max_pct);
-    EXPECT_GE(f.boneless.energy, 0.0);
-  }
+  // Near the measured values (2x; see the printout), and far below not moving at all (the
+  // extra baseline keeps the rest pose: 57 % of the height at the tip at 70 degrees).
+  std::printf("capsule bent 70 deg, 16 markers: boneless mean %.3f %% max %.3f %%, laplacian mean %.3f %% max %.3f %%, "
+              "rest pose max %.2f %%\n",
+              large.boneless.mean_error_pct, large.boneless.max_error_pct, large.laplacian.mean_error_pct,
+              large.laplacian.max_error_pct, large.extra.max_error_pct);
+  EXPECT_LT(large.boneless.max_error_pct, kBentMaxPct);
+  EXPECT_LT(large.boneless.mean_error_pct, kBentMeanPct);
+  EXPECT_LT(large.boneless.max_error_pct, 0.1 * large.extra.max_error_pct);
+  EXPECT_EQ(large.frames_boneless_better_than_extra, large.frames.size() - 1);
 }
 
 TEST(Accuracy, WorstVerticesExplainTheMaxError) {

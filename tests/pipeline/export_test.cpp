@@ -1,12 +1,15 @@
 // `boneless export` to every format, end to end on a small generated character and clip: the
 // MDD, USD and glTF frames are the PC2 frames (the decoder's), each read back by a decoder of its
-// own; `export GLB --skinned` writes the glTF's own skinning; a multi-mesh, multi-skin glTF is
+// own; a rigidly moving clip exports the rest mesh moved rigidly (PC2 decoded from its spec
+// here); `export GLB --skinned` writes the glTF's own skinning; a multi-mesh, multi-skin glTF is
 // inspected, baked and measured over all its meshes through the CLI; `inspect` counts an OBJ's
 // vertex records apart from its render vertices and describes a rig.
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
+#include <Eigen/Geometry>
 #include <bit>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -32,6 +35,9 @@ using test::quote;
 using test::run_command;
 
 const std::string kExe = BONELESS_EXE;
+// How far from the rigidly moved rest mesh a rigid clip may export, fraction of the height:
+// float rounding (measured 2026-12-21: 1.5e-7 m on the 1.78 m humanoid, 1e-7 of the height).
+constexpr double kRigidTolerance = 1e-5;
 
 struct Scene {
   fs::path dir, mesh, rig, clip;
@@ -151,6 +157,93 @@ TEST(Export, EveryFormatHoldsTheDecodedFrames) {
   ASSERT_TRUE(loader.LoadBinaryFromFile(&keyed, &err, &warn, (s.dir / "k.glb").string())) << err;
   EXPECT_EQ(keyed.meshes[0].primitives[0].targets.size(), 5u);
   EXPECT_EQ(keyed.animations[0].samplers[0].interpolation, "LINEAR");
+}
+
+// A PC2 file decoded here from its specification (Blender's and 3ds Max's point cache 2): a
+// 32-byte header ("POINTCACHE2\0", int32 version 1, int32 points, float start frame, float
+// sample rate, int32 samples), then samples x points x 3 little-endian float32.
+struct Pc2 {
+  std::int32_t version = 0, points = 0, samples = 0;
+  float start = 0, rate = 0;
+  std::vector<std::vector<Vec3d>> frames;
+};
+Pc2 decode_pc2(const std::string& b) {
+  Pc2 p;
+  auto i32 = [&](std::size_t at) {
+    std::uint32_t u = 0;
+    for (int i = 3; i >= 0; --i) u = (u << 8) | static_cast<unsigned char>(b[at + std::size_t(i)]);
+    return std::int32_t(u);
+  };
+  auto f32 = [&](std::size_t at) { return std::bit_cast<float>(std::uint32_t(i32(at))); };
+  if (b.size() < 32 || b.compare(0, 12, std::string("POINTCACHE2\0", 12)) != 0) return p;
+  p.version = i32(12);
+  p.points = i32(16);
+  p.start = f32(20);
+  p.rate = f32(24);
+  p.samples = i32(28);
+  if (p.points < 0 || p.samples < 0 || b.size() != 32 + std::size_t(p.points) * std::size_t(p.samples) * 12) return p;
+  for (std::int32_t f = 0; f < p.samples; ++f) {
+    std::vector<Vec3d> frame(std::size_t(p.points));
+    for (std::int32_t v = 0; v < p.points; ++v)
+      for (int c = 0; c < 3; ++c)
+        frame[std::size_t(v)][c] = f32(32 + (std::size_t(f) * std::size_t(p.points) + std::size_t(v)) * 12 + std::size_t(c) * 4);
+    p.frames.push_back(std::move(frame));
+  }
+  return p;
+}
+
+// The chapter's invariant, end to end: markers that move rigidly (each frame turned and moved
+// as one body) leave the shape's energy at zero, so the exported mesh is the rest mesh moved by
+// the same rigid motion. The clip is written in a capture's frame (z up, millimetres); the
+// retargeter maps its first frame onto the rest vertices, so frame k must be R_k rest + t_k in
+// the mesh's own frame. The PC2 bytes are decoded here, not by the product's reader.
+TEST(Export, RigidlyMovingMarkersExportTheRestMeshMovedRigidly) {
+  const Scene& s = scene();
+  const auto landmarks = humanoid_landmarks(s.humanoid);
+  constexpr int kFrames = 12;
+  auto motion = [](int k) {
+    Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+    m.translate(Vec3d(0.03 * k, 0.01 * k, -0.02 * k));
+    m.rotate(Eigen::AngleAxisd(5.0 * k * M_PI / 180, Vec3d::UnitY()) * Eigen::AngleAxisd(1.5 * k * M_PI / 180, Vec3d::UnitX()));
+    return m;
+  };
+  const fs::path clip = s.dir / "rigid.c3d", out = s.dir / "rigid.pc2";
+  mocap::C3dWriteSpec spec;
+  spec.rate = 30;
+  for (const auto& l : landmarks) spec.labels.push_back(l.first);
+  const Eigen::Matrix3d y_to_z = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();
+  mocap::write_c3d(clip, spec, kFrames, [&](std::int64_t k, mocap::C3dFrame& f) {
+    f.xyz.resize(landmarks.size());
+    f.valid.assign(landmarks.size(), 1);
+    for (std::size_t i = 0; i < landmarks.size(); ++i) {
+      const Vec3d p = motion(int(k)) * s.humanoid.positions[landmarks[i].second].cast<double>();
+      f.xyz[i] = (1000.0 * (y_to_z * p) + Vec3d(400, -900, 15)).cast<float>();
+    }
+  });
+  auto r = run_command(kExe + " export " + quote(s.rig) + " " + quote(clip) + " -o " + quote(out) + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Pc2 pc2 = decode_pc2(slurp(out));
+  EXPECT_EQ(pc2.version, 1);
+  ASSERT_EQ(pc2.points, std::int32_t(s.humanoid.vertex_count()));
+  ASSERT_EQ(pc2.samples, kFrames);
+  EXPECT_FLOAT_EQ(pc2.rate, 1.0f);  // one sample per frame
+  const double height = double(bounding_box(s.humanoid.positions).extent().y());
+  double worst = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const Eigen::Isometry3d m = motion(k);
+    double frame_worst = 0;
+    for (std::size_t v = 0; v < s.humanoid.vertex_count(); ++v)
+      frame_worst = std::max(frame_worst, (pc2.frames[std::size_t(k)][v] - m * s.humanoid.positions[v].cast<double>()).norm());
+    worst = std::max(worst, frame_worst);
+    EXPECT_LT(frame_worst, kRigidTolerance * height) << "frame " << k;
+  }
+  std::printf("rigid clip: largest vertex distance from the rigidly moved rest mesh %.3g (%.4f %% of height)\n", worst,
+              100.0 * worst / height);
+  // The motion is large (60 degrees about up by the last frame): a mesh left at rest fails.
+  double still = 0;
+  for (std::size_t v = 0; v < s.humanoid.vertex_count(); ++v)
+    still = std::max(still, (motion(kFrames - 1) * s.humanoid.positions[v].cast<double>() - s.humanoid.positions[v].cast<double>()).norm());
+  EXPECT_GT(still, 100 * kRigidTolerance * height);
 }
 
 TEST(Export, BadOutputsFailCleanly) {

@@ -1,12 +1,16 @@
 // The player's CLI end to end on a small generated character and clip: the decoded frames
 // that `export` writes are the frames the decoder produces, `render` writes a video ffprobe
-// reads with the expected size and frame count, and `demo` runs headless.
+// reads with the expected size and frame count, `play --fps` paces a window to the display rate
+// and locks its memory (sampled from /proc), and `demo` runs headless.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "pipeline/clip_source.h"
 #include "assets/humanoid.h"
@@ -148,6 +152,87 @@ TEST(Playback, RenderWritesAVideoOfTheClip) {
                            "stream=width,height,nb_read_frames -of csv=p=0 " + quote(mp4));
   ASSERT_EQ(probe.exit_code, 0) << probe.err;
   EXPECT_EQ(probe.out, "320,240,12\n");
+}
+
+// `command` run in the background under a shell; while it runs, its VmLck (locked memory,
+// kB, /proc/PID/status) is sampled every 20 ms. Returns the exit code and the largest sample.
+struct Sampled {
+  int exit_code = -1;
+  long max_locked_kb = -1;
+  std::string err;
+};
+Sampled run_sampling_locked_memory(const std::string& prefix, const std::string& command, const std::filesystem::path& dir,
+                                   const std::string& tag) {
+  const std::filesystem::path log = dir / (tag + ".vmlck");
+  std::filesystem::remove(log);
+  const std::string script = command + " & p=$!; while kill -0 $p 2>/dev/null; do grep VmLck /proc/$p/status >> " +
+                             quote(log.string()) + " 2>/dev/null; sleep 0.02; done; wait $p";
+  Sampled r;
+  const auto c = run_command(prefix + " sh -c " + quote(script));
+  r.exit_code = c.exit_code;
+  r.err = c.err;
+  std::istringstream in(test::read_text(log));
+  std::string key;
+  long kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit) r.max_locked_kb = std::max(r.max_locked_kb, kb);
+  return r;
+}
+
+// `play` in a window (Xvfb), as a user runs it: `--fps auto` shows the 60 Hz clip at 30 fps
+// (every other frame), `--fps clip` at its own 60, `--fps 20` every third (--stats lists the
+// display frames shown, by index). Real-time window playback locks its pages (mlockall; this test runs
+// as root or without a memory-lock limit, where `play` locks), offscreen `render` does not.
+TEST(Playback, PlayPacesToTheDisplayRateAndLocksItsMemory) {
+  if (run_command("command -v xvfb-run").exit_code != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const Scene& s = scene();
+  rlimit limit{};
+  ASSERT_EQ(getrlimit(RLIMIT_MEMLOCK, &limit), 0);
+  const bool may_lock = limit.rlim_cur == RLIM_INFINITY || geteuid() == 0;
+  const std::string xvfb = "xvfb-run -a -s '-screen 0 640x480x24 -nolisten tcp'";
+  auto play = [&](const std::string& fps, const std::string& tag) {
+    const std::filesystem::path stats = s.dir / (tag + ".json");
+    const Sampled r = run_sampling_locked_memory(
+        xvfb, kVulkanExe + " play " + quote(s.rig) + " " + quote(s.clip) + " --size 320x240 --threads 1 --fps " + fps +
+                  " --stats " + quote(stats),
+        s.dir, tag);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::vector<long> shown;
+    if (std::filesystem::exists(stats)) {
+      const nlohmann::json j = nlohmann::json::parse(test::read_text(stats));
+      for (const auto& f : j["frames"]) shown.push_back(f["frame"].get<long>());
+    }
+    return std::make_pair(shown, r.max_locked_kb);
+  };
+  const auto [automatic, locked] = play("auto", "auto");
+  const auto [clip, locked_clip] = play("clip", "clip");
+  const auto [twenty, locked_twenty] = play("20", "twenty");
+  // 24 clip frames span 23/60 s: 12 display frames at 30 fps, 24 at 60, 8 at 20. The player
+  // shows the first 10 (warm-up) whatever the load, then skips late frames to catch up, so the
+  // largest index shown tells the rate: below 12 at 30 fps, at or above it at 60, below 8 at 20.
+  auto largest = [](const std::vector<long>& v) { return v.empty() ? -1L : *std::max_element(v.begin(), v.end()); };
+  std::printf("play: largest display frame shown %ld / %ld / %ld (auto / clip / 20), VmLck %ld kB while playing\n",
+              largest(automatic), largest(clip), largest(twenty), locked);
+  EXPECT_GE(largest(automatic), 9);
+  EXPECT_LT(largest(automatic), 12);
+  EXPECT_GE(largest(clip), 12);
+  EXPECT_LT(largest(clip), 24);
+  EXPECT_EQ(largest(twenty), 7);
+  for (const auto* shown : {&automatic, &clip, &twenty}) EXPECT_TRUE(std::is_sorted(shown->begin(), shown->end()));
+  // Locked: the whole mapped process (binary, libraries, lavapipe), far over a few pages.
+  ASSERT_GE(locked, 0) << "VmLck was never sampled";
+  if (may_lock) {
+    EXPECT_GT(locked, 20 * 1024);
+    EXPECT_GT(locked_clip, 20 * 1024);
+    EXPECT_GT(locked_twenty, 20 * 1024);
+  }
+  const Sampled render = run_sampling_locked_memory(
+      "", kVulkanExe + " render " + quote(s.rig) + " " + quote(s.clip) + " -o " + quote(s.dir / "lock.mp4") +
+              " --size 320x240 --threads 1",
+      s.dir, "render");
+  EXPECT_EQ(render.exit_code, 0) << render.err;
+  ASSERT_GE(render.max_locked_kb, 0);
+  EXPECT_EQ(render.max_locked_kb, 0);
 }
 
 TEST(Playback, BadInputsFailCleanlyAndKeepOutput) {

@@ -48,8 +48,24 @@ TEST(BvhMappingReal, TPoseWalkMapsLeftJointsToTheLeftOfAnAPosedBody) {
   for (const MappedMarker& m : map.markers)
     if (m.name == "LeftHand" || m.name == "RightHand") EXPECT_LT(m.distance, 0.06f * map.height) << m.name;
   ASSERT_EQ(map.markers.size(), 31u);
-  EXPECT_GT(map.side_pairs, 10u);
-  EXPECT_GT(2 * map.side_pairs_correct, map.side_pairs);  // hip joints coincide; see the header for the legs
+  // Each left/right pair judged here from the mesh (its left is +X): the left joint's vertex lies
+  // left of the right one's, every one of the 12 pairs (the hip joints included: they coincide
+  // with Hips in the clip, but the side-aware snap puts each on its own side).
+  const auto pairs = side_pairs(stream->labels());
+  std::size_t right = 0;
+  for (const auto& [l, r] : pairs) {
+    const float lx = mesh.positions[map.markers[l].vertex].x(), rx = mesh.positions[map.markers[r].vertex].x();
+    EXPECT_GT(lx, rx) << map.markers[l].name << " / " << map.markers[r].name;
+    right += lx > rx;
+  }
+  std::printf("walk.bvh: %zu left/right pairs, %zu on their sides (judged from the mesh); the fit's own count %zu of %zu\n",
+              pairs.size(), right, map.side_pairs_correct, map.side_pairs);
+  EXPECT_EQ(pairs.size(), 12u);
+  EXPECT_EQ(map.side_pairs, pairs.size());
+  // The fit counts on the clip's own points at the chosen heading, before the snap: the clip
+  // stands with its feet together and its hip joints on the pelvis' centre, so some pairs are
+  // barely apart there (10 of 12 on 2026-12-21). Held at that; chance would be 6.
+  EXPECT_GE(map.side_pairs_correct, 10u);
 
   // The mesh's left is +X (MakeHuman faces +Z with +Y up); its midline is the centre of the box.
   const BoundingBox box = bounding_box(body.positions);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cctype>
+#include <cstdio>
 #include <set>
 
 #include "core/error.h"
@@ -69,15 +70,35 @@ TEST(MarkerMapping, RecoversLandmarkVerticesFromAMovedRestFrame) {
   }
 }
 
+// Measured 2026-12-21 (printed): the walking frame's markers land on average 3.1 cm from their
+// landmark vertex, 28 of 40 within 3 cm, the farthest the swinging right toe (28 cm: the limbs
+// swing in the walk while the mesh stands, so a swung foot cannot land on its landmark). Bounded
+// at twice the mean, 25 of 40 within 3 cm, and 35 cm (was: 80 % within 8 cm).
+constexpr float kWalkMean = 0.031f, kWalkMax = 0.35f;
+constexpr std::size_t kWalkWithin3cm = 25;
+
 TEST(MarkerMapping, WalkingFrameMapsNearTheLandmarks) {
   const Mesh& h = humanoid();
   const auto landmarks = humanoid_landmarks(h);
   const Moved mv = move(humanoid_walk_markers(0.0), 60.0);
   const MappingResult r = map_markers(h, mv.names, mv.points, {});
-  std::size_t close = 0;
-  for (std::size_t k = 0; k < landmarks.size(); ++k)
-    close += (h.positions[r.markers[k].vertex] - h.positions[landmarks[k].second]).norm() < 0.08f;
-  EXPECT_GE(close, landmarks.size() * 8 / 10);
+  float mean = 0, worst = 0;
+  std::string worst_name;
+  std::size_t within_3cm = 0;
+  for (std::size_t k = 0; k < landmarks.size(); ++k) {
+    const float d = (h.positions[r.markers[k].vertex] - h.positions[landmarks[k].second]).norm();
+    mean += d / float(landmarks.size());
+    within_3cm += d < 0.03f;
+    if (d > worst) worst = d, worst_name = landmarks[k].first;
+  }
+  std::printf("walking frame: landmark offset mean %.4f m, max %.4f m (%s), %zu of %zu within 3 cm; side pairs %zu of %zu\n",
+              mean, worst, worst_name.c_str(), within_3cm, landmarks.size(), r.side_pairs_correct, r.side_pairs);
+  EXPECT_LT(mean, 2 * kWalkMean);
+  EXPECT_GE(within_3cm, kWalkWithin3cm);
+  EXPECT_LT(worst, kWalkMax) << worst_name;
+  // Every left/right pair lands on its own side, walking or not.
+  EXPECT_EQ(r.side_pairs, 17u);
+  EXPECT_EQ(r.side_pairs_correct, r.side_pairs);
 }
 
 TEST(MarkerMapping, SidePairsFromNames) {
