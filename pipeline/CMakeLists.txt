@@ -11,6 +11,8 @@ add_library(boneless_pipeline STATIC
   playback.cpp)
 add_library(boneless::pipeline ALIAS boneless_pipeline)
 target_include_directories(boneless_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
+# The bundled demo's files (assets/demo); $BONELESS_ASSETS overrides at run time.
+target_compile_definitions(boneless_pipeline PRIVATE BONELESS_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(boneless_pipeline
   PUBLIC boneless::core boneless::meshio boneless::mocap_io boneless::solver boneless::runtime boneless::assets boneless::markers
          boneless::preview

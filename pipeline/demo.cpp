@@ -1,11 +1,15 @@
 #include "pipeline/demo.h"
 
+#include <cstdlib>
+
 #include "assets/humanoid.h"
 #include "assets/shapes.h"
 #include "core/error.h"
 #include "meshio/marker_map.h"
 #include "meshio/mesh_io.h"
 #include "mocap_io/c3d_writer.h"
+#include "mocap_io/marker_stream.h"
+#include "pipeline/bake.h"
 #include "solver/rig.h"
 #include "solver/rig_file.h"
 
@@ -49,6 +53,33 @@ DemoFiles prepare_demo(const std::filesystem::path& dir, std::size_t vertices, d
   f.marker_count = map.markers.size();
   f.frames = double(std::int64_t(seconds * rate));
   f.rate = rate;
+  return f;
+}
+
+std::filesystem::path bundled_assets_dir() {
+  if (const char* env = std::getenv("BONELESS_ASSETS"); env && *env) return env;
+  return BONELESS_ASSETS_DIR;
+}
+
+DemoFiles prepare_bundled_demo(const std::filesystem::path& dir, const std::filesystem::path& assets,
+                               const std::function<void(double)>& bake_progress) {
+  const std::filesystem::path demo = assets / "demo";
+  DemoFiles f{demo / "makehuman_base.obj", demo / "makehuman_85_02.markers.json", demo / "85_02.c3d", dir / "makehuman.rig"};
+  for (const auto& p : {f.mesh, f.markers, f.clip})
+    if (!std::filesystem::is_regular_file(p))
+      throw InputError(p.string(), "", "the bundled demo file is missing (set BONELESS_ASSETS to the checkout's assets/ folder)");
+  std::filesystem::create_directories(dir);
+  BakeRequest bake;
+  bake.mesh = f.mesh;
+  bake.markers = f.markers;
+  bake.output = f.rig;
+  bake.progress = bake_progress;
+  const BakeResult baked = pipeline::bake(bake);
+  f.vertices = baked.rig.mesh.positions.size();
+  f.marker_count = baked.rig.marker_count();
+  auto clip = mocap::open_marker_stream(f.clip);
+  f.frames = double(clip->frame_count());
+  f.rate = clip->rate();
   return f;
 }
 

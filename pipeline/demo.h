@@ -1,6 +1,8 @@
-// The bundled default's files: a generated humanoid, its marker map, a procedural walk written as
-// a real C3D file (the same path a user's clip takes), and the rig baked from them. Needs nothing
-// from shared data.
+// The bundled default's files. The default demo is a real character and a real capture bundled in
+// assets/demo (see assets/NOTICE): the MakeHuman base body (CC0) and CMU 85_02 (41 Vicon markers,
+// 120 Hz), with the marker map `boneless map` made for them; the rig is baked from them. The
+// generated demo (tests, --generated) is a humanoid, its marker map and a procedural walk written
+// as a real C3D file (the same path a user's clip takes). Neither needs shared data.
 #pragma once
 
 #include <cstddef>
@@ -19,5 +21,14 @@ struct DemoFiles {
 // Throws InputError for vertices outside 5000..200000 or seconds outside (0, 600].
 DemoFiles prepare_demo(const std::filesystem::path& dir, std::size_t vertices, double seconds, double rate,
                        const std::function<void(double)>& bake_progress = {});
+
+// Where the bundled assets are: $BONELESS_ASSETS when set, else the checkout's assets/ (compiled in).
+std::filesystem::path bundled_assets_dir();
+
+// Bakes the bundled character (assets/demo/makehuman_base.obj, its "body" group, with
+// makehuman_85_02.markers.json) into dir/makehuman.rig; the clip is assets/demo/85_02.c3d.
+// Throws InputError naming the missing file when the bundle is incomplete.
+DemoFiles prepare_bundled_demo(const std::filesystem::path& dir, const std::filesystem::path& assets,
+                               const std::function<void(double)>& bake_progress = {});
 
 }  // namespace boneless::pipeline

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # README command 1: installs the packages, builds, and runs the main job on the bundled
-# default: a generated humanoid walks to a generated C3D clip, baked and played in a window
+# default: the bundled MakeHuman body driven by the CMU 85_02 marker capture, baked and played in a window
 # when a display exists, else rendered to out/demo.mp4. Extra arguments go to `boneless demo`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
