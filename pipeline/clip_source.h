@@ -35,6 +35,11 @@ struct ClipSourceOptions {
   // is +y, the renderer's up, when it is another axis: a z-up character (CesiumMan) then stands
   // on the ground instead of lying beside it. Off for exports, which keep model space.
   bool upright = true;
+  // Skin markers (a C3D file): carry the subject's motion to the character's proportions
+  // (mocap_io/motion_transfer.h, calibrated on the alignment frame and 64 frames of the clip)
+  // instead of pinning the character to another person's marker positions (issue 15: on 85_02
+  // an edge stretched 42x that way). BVH joints, bound to skin points, keep their positions.
+  bool transfer_motion = true;
 };
 
 // Per frame, what the decoder said (for --stats and the exit summary).

@@ -490,6 +490,13 @@ const FrameReport& Decoder::decode(std::span<const Vec3f> targets, std::span<con
         return report_;
       }
       report_.full_iterations = st.iterations;
+      // A held marker sits on its target exactly, as with the G decode (the constrained solve
+      // leaves round-off of 1e-12 there); one that gave way (soft) stays where the solve put it.
+      for (std::size_t k = 0, j = 0; k < nm; ++k) {
+        if (!fixed_[k]) continue;
+        const Vec3d& g = goal[j++];
+        if (arap_ && arap_->compliance()[k] == 0) x_[h.markers[k]] = g;
+      }
     }
     if (relax_sweeps() > 0) {
       vertex_fixed_.assign(h.vertex_count, 0);

@@ -1,6 +1,7 @@
-// The accuracy harness on real glTF samples (label `real`): CesiumMan meets issue 6's bar; Fox
-// meets its mean and holds its max at today's value; RiggedSimple's error is a known failure held
-// at today's value (frame count from the animation key range, height of the rest pose).
+// The accuracy harness on real glTF samples (label `real`), the default (ARAP) decoder: CesiumMan
+// and RiggedSimple meet issue 6's bar, CesiumMan with no folded frame (issue 15); Fox meets its
+// mean and holds its max at today's value (frame count from the animation key range, height of
+// the rest pose).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,13 +14,14 @@
 namespace boneless::eval {
 namespace {
 
-// Regression ceilings of the known failures below: 3ab2a9d's decoder (RiggedSimple 20 markers at
-// 30 fps: mean 1.765 %, max 18.7 %; Fox 40 markers: max 7.80 %, mean 0.716 %). Issue 15's decoder
-// in progress (2026-12-21) gives RiggedSimple 0.042 / 0.30 % at 10 fps (the bar met) and Fox
-// 0.626 / 6.33 %: lower the ceilings to those once it is in.
-constexpr double kRiggedSimpleMean = 2.0, kRiggedSimpleMax = 19.0, kFoxMax = 7.85;
+// Regression ceiling of the known failure below: Fox's max, 6.33 % with the ARAP decode (the
+// default since issue 15; CGAL ARAP on the same markers: 6.33 %); 7.80 % with eq. 6.3's G.
+constexpr double kFoxMax = 6.35;
 
-TEST(AccuracyReal, RiggedSimpleKnownFailureHeldAtTodaysCeiling) {
+// RiggedSimple, a bent two-bone cylinder: eq. 6.3's G folds the bend in its own minimum (mean
+// 1.765 %, max 18.7 % at 3ab2a9d, far over issue 6's bar of mean < 1 %, max < 5 %). The ARAP
+// decode meets the bar (2026-12-21: 0.042 / 0.30 %); switched back to G, this test fails.
+TEST(AccuracyReal, RiggedSimpleMeetsTheBar) {
   BONELESS_REQUIRE_DATA("gltf/RiggedSimple.glb");
   const GltfAsset a = read_gltf(test::data_file("gltf/RiggedSimple.glb"));
   AccuracyOptions opt;
@@ -29,22 +31,18 @@ TEST(AccuracyReal, RiggedSimpleKnownFailureHeldAtTodaysCeiling) {
   EXPECT_EQ(r.frames.size(), 21u);  // keys 1/24 .. 50/24 s
   EXPECT_NEAR(r.height, 9.15, 0.01);
   EXPECT_EQ(r.frames_fell_back, 0u);
-  // KNOWN FAILURE (README, "Known limits"): a bent two-bone cylinder, where G's minimum folds the
-  // bend; the error is far over issue 6's bar (mean < 1 %, max < 5 %) while the Laplacian
-  // baseline is far under it. Held at today's values (2026-12-21, printed), the regression
-  // ceilings.
-  std::printf("[ KNOWN FAILURE ] RiggedSimple, 20 markers, 10 fps: boneless mean %.3f %% max %.2f %% (ceilings %.3f, "
-              "%.2f); Laplacian mean %.3f %%\n",
-              r.boneless.mean_error_pct, r.boneless.max_error_pct, kRiggedSimpleMean, kRiggedSimpleMax,
-              r.laplacian.mean_error_pct);
-  EXPECT_LE(r.boneless.mean_error_pct, kRiggedSimpleMean);
-  EXPECT_LE(r.boneless.max_error_pct, kRiggedSimpleMax);
+  std::printf("[ RiggedSimple, 20 markers, 10 fps ] boneless mean %.3f %% max %.2f %%, %zu frames with folds; Laplacian "
+              "mean %.3f %%\n",
+              r.boneless.mean_error_pct, r.boneless.max_error_pct, r.boneless.frames_with_folds, r.laplacian.mean_error_pct);
+  EXPECT_LT(r.boneless.mean_error_pct, 1.0);
+  EXPECT_LT(r.boneless.max_error_pct, 5.0);
   EXPECT_LT(r.laplacian.mean_error_pct, 1.0);
 }
 
 // A second character for the accuracy bar (the decoder's budgets were tuned on CesiumMan): Fox,
 // 40 suggested markers, every frame at 30 fps. Mean under 1 % (met); the max stays over issue 6's
-// 5 % (a known failure, README "Known limits"), held at today's value.
+// 5 % (a known failure, README "Known limits"; CGAL ARAP misses it by as much), held at today's
+// value. No folded frame (issue 15).
 TEST(AccuracyReal, FoxForty) {
   BONELESS_REQUIRE_DATA("gltf/Fox.glb");
   const GltfAsset a = read_gltf(test::data_file("gltf/Fox.glb"));
@@ -60,6 +58,7 @@ TEST(AccuracyReal, FoxForty) {
               r.laplacian.max_error_pct);
   EXPECT_LT(r.boneless.mean_error_pct, 1.0);
   EXPECT_LE(r.boneless.max_error_pct, kFoxMax);
+  EXPECT_EQ(r.boneless.frames_with_folds, 0u);
 }
 
 // Issue 6's bar on CesiumMan with 40 suggested markers, every animation frame at 30 fps: mean
@@ -80,6 +79,10 @@ TEST(AccuracyReal, CesiumManForty) {
   EXPECT_LT(r.boneless.mean_error_pct, 1.0);
   EXPECT_LT(r.boneless.max_error_pct, 5.0);
   for (const FrameAccuracy& f : r.frames) EXPECT_LT(f.boneless.mean_pct, f.laplacian.mean_pct) << "t = " << f.time;
+  // Issue 15: no frame with a fold (eq. 6.3's G folded 57 of 61 frames here, up to 8 triangles).
+  std::printf("[ CesiumMan ] %zu frames with folds (most %zu), edge stretch %.2fx, squash %.2fx\n",
+              r.boneless.frames_with_folds, r.boneless.max_folds, r.boneless.max_stretch, r.boneless.max_squash);
+  EXPECT_EQ(r.boneless.frames_with_folds, 0u);
 }
 
 }  // namespace
