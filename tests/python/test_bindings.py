@@ -140,6 +140,19 @@ class Synthetic(unittest.TestCase):
         np.testing.assert_allclose(points[1], [[1, 90, 0], [1 - 10 * np.sin(a), 90 + 10 * np.cos(a), 0]], atol=1e-4)
         with self.assertRaises(boneless.InputError):
             boneless.read_bvh(self.mesh)
+        # The last motion row cut short: dropped by the reader, which says so as a UserWarning.
+        with open(bvh) as f:
+            text = f.read()
+        cut = os.path.join(self.dir, "tiny_cut.bvh")
+        with open(cut, "w") as f:
+            f.write(text.rstrip("\n")[: -len("20 0 0")])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            _, cut_points, _, _ = boneless.read_bvh(cut)
+        self.assertEqual(cut_points.shape, (1, 2, 3))
+        said = [str(w.message) for w in caught]
+        self.assertTrue(said and all(m.startswith("tiny_cut.bvh: ") for m in said), said)
+        np.testing.assert_array_equal(cut_points[0], points[0])
 
 
 @unittest.skipUnless(REAL, "real-data test: run with --real")
