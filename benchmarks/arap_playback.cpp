@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -43,6 +44,7 @@ struct Tally {
   std::vector<std::size_t> per_frame;
   std::vector<std::size_t> soft_frames;  // boneless: per marker, frames it gave way
   std::vector<double> max_miss;          // boneless: per marker, largest miss
+  std::map<std::string, std::size_t> fold_sites;  // folded triangles by their nearest marker (rest)
 };
 
 }  // namespace
@@ -172,7 +174,16 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const std::vector<Vec3f> x = solves[i](fr);
         tallies[i].ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        const std::size_t n = folds.inverted(x).size();
+        const std::vector<std::uint32_t> inverted = folds.inverted(x);
+        const std::size_t n = inverted.size();
+        for (std::uint32_t tri : inverted) {
+          const Vec3f c = body.positions[body.triangles[tri][0]];
+          std::size_t best = 0;
+          for (std::size_t k = 1; k < bindings.size(); ++k)
+            if ((body.positions[bindings[k].file_vertex] - c).squaredNorm() < (body.positions[bindings[best].file_vertex] - c).squaredNorm())
+              best = k;
+          ++tallies[i].fold_sites[bindings[best].name];
+        }
         std::vector<Vec3d> xd(x.size());
         for (std::size_t v = 0; v < x.size(); ++v) xd[v] = x[v].cast<double>();
         const eval::EdgeStretch es = eval::edge_stretch(rest_file, xd, body.triangles);
@@ -210,7 +221,7 @@ int main(int argc, char** argv) {
       j[t.name] = {{"frames", t.frames}, {"frames_with_folds", t.frames_with_folds}, {"frames_over_two", t.frames_over_two},
                    {"max_folds", t.max_folds}, {"mean_folds", double(t.total_folds) / double(std::max<std::size_t>(t.frames, 1))},
                    {"worst_frame", t.worst_frame}, {"max_stretch", t.max_stretch}, {"max_squash", t.max_squash},
-                   {"stretch_frame", t.stretch_frame}, {"squash_frame", t.squash_frame}, {"folded_frames", t.folded},
+                   {"stretch_frame", t.stretch_frame}, {"squash_frame", t.squash_frame}, {"folded_frames", t.folded}, {"fold_sites", t.fold_sites},
                    {"ms_per_frame", t.ms / double(std::max<std::size_t>(t.frames, 1))}};
       // Markers whose target was not met (more than 1 % of the diagonal off) on some frame.
       for (std::size_t k = 0; k < t.soft_frames.size(); ++k)
@@ -233,6 +244,8 @@ int main(int argc, char** argv) {
       for (const Tally& t : tallies) {
         std::printf("  %-10s squash worst on frame %lld; folds on frames:", t.name.c_str(), static_cast<long long>(t.squash_frame));
         for (const auto& [f, n] : t.folded) std::printf(" %lld (%zu)", static_cast<long long>(f), n);
+        std::printf("\n  %-10s folded triangles by nearest marker:", t.name.c_str());
+        for (const auto& [name, count] : t.fold_sites) std::printf(" %s %zu", name.c_str(), count);
         std::printf("\n");
       }
     if (json) std::cout << j.dump(2) << "\n";

@@ -79,7 +79,9 @@ MotionTransfer::MotionTransfer(std::span<const Vec3f> rest, const MarkerSample& 
   // Refinement: a constant distance does not make a pair move together (two markers either side
   // of a joint, close to it, keep their distance while the joint bends). The misfit that matters
   // is the transfer's own residual, |(p_j - p_i) - R_i (c_j - c_i)|, RMS over the samples, with
-  // R_i fitted by the current neighbours.
+  // R_i fitted by the current neighbours. Measured on 85_02 (BENCHMARKS.md, issue 15): more
+  // folded frames (22 of 81 against 10) and more stretch, so refine_rounds is 0 by default; the
+  // wrong rotations of the first pass feed the residual it is judged by.
   for (int round = 0; round < options.refine_rounds; ++round) {
     std::vector<double> sum2(n * n, 0.0), cnt(n * n, 0.0);
     std::vector<Vec3d> p(n);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "solver/humanoid_scene.h"
 #include "solver/laplacian_baseline.h"
 #include "solver/solver_test_util.h"
@@ -217,6 +218,38 @@ TEST(Decoder, HeldMarkersStayInsideTheirRings) {
   std::cout << "[ humanoid 5K walk t=0.7 ] G = " << r.energy << ", of which markers' own terms " << markers_g << "\n";
   EXPECT_GT(r.energy, 0.0);
   EXPECT_LT(markers_g, 0.01 * r.energy);
+}
+
+// A marker past the mesh's vertices is an InputError that counts as `inspect` and the marker map
+// do: the file's positions are its vertices; corners split where UVs or normals differ are render
+// vertices (ids past the positions name those).
+TEST(BakeRig, AMarkerPastTheVerticesCountsTheFilesPositions) {
+  Mesh tet;
+  const Vec3f p[4] = {Vec3f(0, 0, 0), Vec3f(1, 0, 0), Vec3f(0, 1, 0), Vec3f(0, 0, 1)};
+  const Tri faces[4] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const Tri& f : faces) {  // every face its own three corners: 12 render vertices, 4 positions
+    const auto base = std::uint32_t(tet.positions.size());
+    for (std::uint32_t c : f) tet.positions.push_back(p[c]);
+    tet.triangles.push_back({base, base + 1, base + 2});
+  }
+  auto message = [](const Mesh& mesh, std::uint32_t vertex) {
+    try {
+      bake_rig(mesh, std::vector<MarkerBinding>{{"m", vertex}}, {}, "tet.obj");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string split = message(tet, 12);
+  EXPECT_NE(split.find("marker 'm' uses vertex 12 but the mesh has 4 vertices (ids up to 11 name its 12 render vertices"),
+            std::string::npos)
+      << split;
+  Mesh plain;
+  plain.positions.assign(p, p + 4);
+  plain.triangles.assign(faces, faces + 4);
+  const std::string whole = message(plain, 4);
+  EXPECT_NE(whole.find("marker 'm' uses vertex 4 but the mesh has 4 vertices"), std::string::npos) << whole;
+  EXPECT_EQ(whole.find("render"), std::string::npos) << whole;
 }
 
 }  // namespace
