@@ -50,7 +50,8 @@ add_subdirectory(offline)
 add_subdirectory(eval)
 add_subdirectory(pipeline)
 add_subdirectory(cli)
-if(BONELESS_BUILD_PYTHON)
+# Not under the sanitizers: an ASan-instrumented module cannot be imported by an uninstrumented python3.
+if(BONELESS_BUILD_PYTHON AND NOT BONELESS_SANITIZE)
   add_subdirectory(python)
 endif()
 

@@ -21,7 +21,7 @@ endfunction()
 foreach(folder layout core meshio assets mocap_io solver runtime offline eval pipeline cli)
   add_subdirectory(${folder})
 endforeach()
-if(BONELESS_BUILD_PYTHON)
+if(BONELESS_BUILD_PYTHON AND NOT BONELESS_SANITIZE)
   add_subdirectory(python)  # python3 runs tests/python/test_bindings.py on the built module
 endif()
 if(BONELESS_BUILD_FUZZ)
