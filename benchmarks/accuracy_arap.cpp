@@ -1,4 +1,4 @@
-// `accuracy_arap GLB [--markers K] [--drop F] [--seed S] [--fps N] [--iterations I] [--json] [-o OUT]`:
+// `accuracy_arap GLB [--markers K] [--drop F] [--seed S] [--fps N] [--iterations I] [--arap-decoder | --mean-value-decoder] [--json] [-o OUT]`:
 // the accuracy harness of `boneless accuracy` (prep/accuracy.h) with CGAL's ARAP as a further
 // baseline on the same frames and the same markers: boneless, the linear Laplacian baseline and
 // ARAP (whole mesh as region of interest, the valid markers as control vertices, warm-started
@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--arap-iterations", opt.arap_iterations, "decoder ARAP iterations at the optimisation level");
   app.add_option("--arap-full-iterations", opt.arap_full_iterations, "decoder ARAP iterations at full resolution");
   app.add_option("--soft-misfit", opt.soft_misfit, "decoder robust-marker misfit, fraction of the diagonal (0: hard)");
-  app.add_flag("--arap-decoder", opt.arap, "decode with the ARAP energy (ShapeEnergy::kArap, issue 15)");
+  app.add_flag("--arap-decoder", opt.arap, "decode with the ARAP energy (ShapeEnergy::kArap, issue 15; the default)");
+  app.add_flag("--mean-value-decoder", opt.mean_value, "decode with eq. 6.3's G (ShapeEnergy::kMeanValue, the default before)");
   app.add_option("--worst", opt.worst, "also report the N worst boneless vertices");
   app.add_flag("--json", json, "print JSON");
   app.add_flag("--per-frame", per_frame, "per-frame errors in the JSON");

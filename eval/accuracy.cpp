@@ -189,6 +189,7 @@ AccuracyReport run_accuracy(const GltfAsset& asset, const AccuracyOptions& opt, 
   if (opt.arap_full_iterations >= 0) dset.arap_full_iterations = opt.arap_full_iterations;
   if (opt.soft_misfit >= 0) dset.soft_misfit = opt.soft_misfit;
   if (opt.arap) dset.energy = solver::ShapeEnergy::kArap;
+  if (opt.mean_value) dset.energy = solver::ShapeEnergy::kMeanValue;
   solver::Decoder decoder(rig, dset);
 
   const auto [t0, t1] = character.time_range(opt.animation);

@@ -44,7 +44,8 @@ struct AccuracyOptions {
   int gn_iterations = -1, relax_sweeps = -1;
   int arap_iterations = -1, arap_full_iterations = -1;  // kArap's iteration counts (decoder.h)
   double soft_misfit = -1;  // robust markers (decoder.h); < 0: the decoder's default
-  bool arap = false;  // decode with ShapeEnergy::kArap (issue 15) instead of the decoder's default
+  bool arap = false;  // decode with ShapeEnergy::kArap (issue 15; the decoder's default since)
+  bool mean_value = false;  // decode with eq. 6.3's G (ShapeEnergy::kMeanValue), the default before
   ExtraBaseline extra;       // run when extra.make is set
   std::size_t worst = 0;    // report this many vertices with the largest boneless error (diagnostic)
   // Called after each frame with the fraction done (0..1), from the calling thread.
