@@ -1,5 +1,5 @@
 // The bench plot (pipeline/bench_report.h): frame time against frame number, one panel per
-// configuration on a shared time axis, bars stacked by the decoder's stages, p95 and median
+// configuration, each on its own time axis, bars stacked by the decoder's stages, p95 and median
 // lines. Drawn with offline/preview's text, lines and PNG writer. No dissertation chapter.
 #include <algorithm>
 #include <cmath>
@@ -57,19 +57,6 @@ RgbImage plot_bench(const BenchReport& r, int width, int panel_height) {
   im.rgb.assign(std::size_t(im.width) * std::size_t(im.height) * 3, 255);
   const Rgb black{0, 0, 0}, grey{215, 215, 215}, red{220, 30, 30}, dark{40, 40, 40};
 
-  // One time axis for every panel: up to the largest frame, but at most twice the largest p99 so a
-  // single spike does not flatten the rest (frames above are drawn to the top with a red tip).
-  double top = 0, p99 = 0;
-  for (const BenchConfig& c : r.configs)
-    for (const BenchFrame& f : c.frames) {
-      top = std::max(top, f.ms.total + std::max(0.0, f.render_ms));
-      p99 = std::max(p99, c.decode_ms.p99 + std::max(0.0, c.render_ms.p99));
-    }
-  if (p99 > 0) top = std::min(top, 2 * p99);
-  if (!(top > 0)) top = 1;
-  const double step = nice_step(top, 5);
-  top = std::ceil(top / step) * step;
-
   std::string title = "BONELESS BENCH: " + std::to_string(r.end_frame - r.first_frame) + " FRAMES - " +
                       std::to_string(r.vertices) + " VERTICES - LOAD " + fmt("%.2f", r.machine.load_start[0]) + " TO " +
                       fmt("%.2f", r.machine.load_end[0]);
@@ -95,6 +82,16 @@ RgbImage plot_bench(const BenchReport& r, int width, int panel_height) {
     const int y0 = header + p * panel_height;
     const int plot_top = y0 + top_pad, plot_bottom = y0 + panel_height - bottom_pad;
     const int plot_left = left, plot_right = width - right;
+    // Each panel its own time axis (a baseline 10x slower must not flatten the decoder's bars): up
+    // to its largest frame, but at most twice its p99 so one spike does not flatten the rest
+    // (frames above are drawn to the top with a red tip).
+    double top = 0;
+    for (const BenchFrame& f : c.frames) top = std::max(top, f.ms.total + std::max(0.0, f.render_ms));
+    const double p99 = c.decode_ms.p99 + std::max(0.0, c.render_ms.p99);
+    if (p99 > 0) top = std::min(top, 2 * p99);
+    if (!(top > 0)) top = 1;
+    const double step = nice_step(top, 5);
+    top = std::ceil(top / step) * step;
     const double ppm = double(plot_bottom - plot_top) / top;  // pixels per ms
     auto y_of = [&](double ms) { return float(plot_bottom - std::min(ms, top) * ppm); };
     // Grid and labels.

@@ -25,10 +25,10 @@ BenchReport parse_bench_report(std::string_view json, const std::string& file = 
 // p95, p99, max, the stage split, memory, shape) and the thread scaling.
 std::string bench_report_text(const BenchReport& report);
 
-// The plot: one panel per configuration, stacked, on one time axis; in each, every frame's time
-// as a bar stacked by stage (render on top with --render), the p95 as a red line and the median
-// as a dark one, so a spike is seen at a glance. Frames beyond the axis (over twice the largest
-// p99) are drawn to the top with a red tip. `width` >= 400, `panel_height` >= 120 (BONELESS_ASSERT).
+// The plot: one panel per configuration, stacked, each on its own time axis; in each, every
+// frame's time as a bar stacked by stage (render on top with --render), the p95 as a red line and
+// the median as a dark one, so a spike is seen at a glance. Frames beyond the axis (over twice the
+// panel's p99) are drawn to the top with a red tip. `width` >= 400, `panel_height` >= 120 (BONELESS_ASSERT).
 preview::RgbImage plot_bench(const BenchReport& report, int width = 1400, int panel_height = 260);
 
 // Colour of stage s in [0, kStageCount], kStageCount being render (the plot's legend).
