@@ -29,6 +29,7 @@ add_library(fuzz_readers STATIC
   ${BONELESS_ROOT}/meshio/off_io.cpp ${BONELESS_ROOT}/meshio/ply_io.cpp ${BONELESS_ROOT}/meshio/triangulate.cpp
   ${BONELESS_ROOT}/mocap_io/byte_source.cpp ${BONELESS_ROOT}/mocap_io/c3d_reader.cpp
   ${BONELESS_ROOT}/mocap_io/bvh_reader.cpp ${BONELESS_ROOT}/mocap_io/bvh_kinematics.cpp
+  ${BONELESS_ROOT}/mocap_io/qtm_protocol.cpp
   ${BONELESS_ROOT}/solver/rig.cpp ${BONELESS_ROOT}/solver/rig_file.cpp
   ${BONELESS_ROOT}/solver/internal/collapse_mesh.cpp ${BONELESS_ROOT}/solver/internal/encoding.cpp
   ${BONELESS_ROOT}/solver/internal/hierarchy.cpp)
@@ -37,7 +38,7 @@ target_include_directories(fuzz_readers PUBLIC ${BONELESS_ROOT} /usr/include/sui
 target_link_libraries(fuzz_readers PUBLIC Eigen3::Eigen Threads::Threads TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                       draco::draco camd suitesparseconfig)
 
-foreach(t c3d bvh obj ply off gltf rig marker_map)
+foreach(t c3d bvh obj ply off gltf rig marker_map qtm)
   add_executable(${t}_fuzz ${t}_fuzz.cpp)
   target_compile_options(${t}_fuzz PRIVATE -fsanitize=fuzzer)
   target_link_options(${t}_fuzz PRIVATE -fsanitize=fuzzer)

@@ -115,6 +115,7 @@ std::vector<std::uint8_t> encode_text_packet(PacketType type, std::string_view t
 }
 
 std::string packet_text(const Packet& packet) {
+  if (packet.payload.empty()) return {};  // memchr on an empty vector's null data() is undefined
   const auto* p = reinterpret_cast<const char*>(packet.payload.data());
   std::size_t n = packet.payload.size();
   const void* nul = std::memchr(p, 0, n);

@@ -161,6 +161,7 @@ TEST(QtmProtocol, AssemblerSplitsAStreamFedByteByByte) {
   EXPECT_EQ(decode_data_3d(got[1], "s").frame_number, 4242u);
   EXPECT_EQ(got[2].type, 4u);
   EXPECT_TRUE(got[2].payload.empty());
+  EXPECT_EQ(packet_text(got[2]), "");  // an empty payload (found by qtm_fuzz under UBSan)
   EXPECT_EQ(a.buffered(), 0u);
 }
 
