@@ -116,8 +116,10 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, std::unique_ptr<m
     options.retarget.align_keep = 0.6;
     bindings = mocap::bind_to_skin(*bvh, std::move(bindings), options.retarget);
   }
-  if (options.transfer_motion && dynamic_cast<const mocap::C3dMarkerStream*>(stream_.get()))
+  if (options.transfer_motion && dynamic_cast<const mocap::C3dMarkerStream*>(stream_.get())) {
     options.retarget.transfer_motion = true;
+    if (options.decoder.soft_misfit == 0) decoder_.set_soft_misfit(options.capture_soft_misfit);
+  }
   retargeter_ = std::make_unique<mocap::Retargeter>(*stream_, std::move(bindings), options.retarget);
   for (const auto& w : retargeter_->warnings()) warnings_.push_back(w);
 

@@ -40,6 +40,11 @@ struct ClipSourceOptions {
   // instead of pinning the character to another person's marker positions (issue 15: on 85_02
   // an edge stretched 42x that way). BVH joints, bound to skin points, keep their positions.
   bool transfer_motion = true;
+  // With the transfer: a marker whose transferred target the body still cannot reach gives way
+  // beyond this misfit (DecoderSettings::soft_misfit, fraction of the diagonal; the decode report
+  // lists it per marker in marker_miss) unless decoder.soft_misfit is set. 85_02, whole clip:
+  // squash 3.66x -> 2.36x, frames with a fold 16 % -> 7.7 % (BENCHMARKS.md, issue 15).
+  double capture_soft_misfit = 0.003;
 };
 
 // Per frame, what the decoder said (for --stats and the exit summary).

@@ -47,6 +47,11 @@ void rigid_fit(const std::vector<Vec3d>& p, const std::vector<Vec3d>& q, Mat3d& 
 
 }  // namespace
 
+void Decoder::set_soft_misfit(double fraction_of_diagonal) {
+  settings_.soft_misfit = std::max(0.0, fraction_of_diagonal);
+  if (arap_) arap_->set_robust_misfit(settings_.soft_misfit * rig_->diagonal);
+}
+
 Decoder::Decoder(std::shared_ptr<const Rig> rig, DecoderSettings settings)
     : rig_(std::move(rig)), settings_(settings) {
   BONELESS_ASSERT(rig_ != nullptr, "decoder needs a rig");

@@ -117,6 +117,9 @@ class Decoder {
 
   // Forgets the previous frame (warm start) and returns to the rest pose.
   void reset();
+  // Changes DecoderSettings::soft_misfit from the next frame on (kArap; no effect on kMeanValue).
+  void set_soft_misfit(double fraction_of_diagonal);
+  const DecoderSettings& settings() const { return settings_; }
 
   // Normalised full-resolution G of welded positions (every vertex's term, markers' included).
   double full_energy(std::span<const Vec3d> welded);

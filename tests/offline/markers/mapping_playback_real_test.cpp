@@ -7,9 +7,9 @@
 //   - MarkerJitterDecodesWithoutFolds: the baked body under marker targets jittered by up to
 //     kJitter of the height per coordinate decodes with no fall-back and no inverted triangle.
 //   - ClipPlaysWithoutFoldsOrStretchKnownFailureOnTheRest: issue 15's bars on the clip through
-//     the retargeter's motion transfer and the default (ARAP) decoder, every 3rd frame: at most 2
-//     inverted triangles a frame and no edge stretched beyond 3x are met; no fold on 99 % of
-//     frames and no squash beyond 3x are not (a known failure held at today's values; README,
+//     the retargeter's motion transfer and the default (ARAP) decoder with soft markers, every
+//     3rd frame: at most 2 inverted triangles a frame and no edge stretched or squashed beyond 3x
+//     are met; no fold on 99 % of frames is not (a known failure held at today's value; README,
 //     "Known limits").
 #include <gtest/gtest.h>
 
@@ -135,18 +135,19 @@ TEST(MappingPlaybackReal, MarkerJitterDecodesWithoutFolds) {
   }
 }
 
-// Issue 15's bars on the clip as the player plays it (the ARAP decode, the default, and the
-// retargeter's motion transfer onto the body's proportions, mocap_io/motion_transfer.h), every
-// 3rd frame of the whole clip: at most 2 inverted triangles on any frame, no triangle edge
-// stretched beyond 3x. Also asserted: no fall-back, the product's fold count (the "folds" column)
-// equals the tests' own judge frame by frame.
+// Issue 15's bars on the clip as the player plays it (the ARAP decode, the default, the
+// retargeter's motion transfer onto the body's proportions, mocap_io/motion_transfer.h, and soft
+// markers beyond 0.3 % of the diagonal), every 3rd frame of the whole clip: at most 2 inverted
+// triangles on any frame, no triangle edge stretched or squashed beyond 3x. Also asserted: no
+// fall-back, the product's fold count (the "folds" column) equals the tests' own judge frame by
+// frame.
 // KNOWN FAILURE (README, "Known limits"): the issue also asks for no inverted triangle on 99 % of
-// frames and no edge squashed beyond 3x; neither is met. Held at today's values, the regression
-// ceilings (lower them when the work lowers them; at 1 % and 3x they are the bars themselves).
-// Before the transfer (the player's targets the subject's raw markers): every frame folded,
-// worst 143, mean 50.6 per frame (eq. 6.3's G), and an edge stretched 42x whatever the energy.
-constexpr double kClipFoldedShareCeiling = 0.12;  // 2026-12-21: 32 of 270 frames (11.9 %), worst 1
-constexpr double kClipSquashCeiling = 3.75;  // 2026-12-21: 3.74x (stretch 2.38x)
+// frames; not met. Held at today's value, the regression ceiling (lower it when the work lowers
+// it; at 1 % it is the bar itself): 2026-12-21, 11 of 270 frames (4.1 %), worst 1, stretch
+// 2.38x, squash 2.55x. Without the soft markers: 11.9 % and squash 3.74x. Before the transfer
+// (the subject's raw markers pinned): every frame folded, worst 143, mean 50.6 per frame (eq.
+// 6.3's G), and an edge stretched 42x whatever the energy.
+constexpr double kClipFoldedShareCeiling = 0.042;
 
 struct ClipStats {
   std::size_t frames = 0, folded = 0, worst = 0, fell_back = 0, disagree = 0;
@@ -162,6 +163,9 @@ constexpr std::int64_t kScanFrame = 75;
 ClipStats play_clip(const Scene& s, bool transfer, std::int64_t every) {
   solver::DecoderSettings ds;
   ds.threads = 2;
+  // As pipeline::ClipSource plays a C3D with the transfer: markers the body still cannot reach
+  // give way beyond 0.3 % of the diagonal (ClipSourceOptions::capture_soft_misfit).
+  if (transfer) ds.soft_misfit = 0.003;
   solver::Decoder decoder(s.rig, ds);
   mocap::RetargetOptions ro;
   ro.transfer_motion = transfer;
@@ -194,17 +198,17 @@ TEST(MappingPlaybackReal, ClipPlaysWithoutFoldsOrStretchKnownFailureOnTheRest) {
   const ClipStats c = play_clip(s, true, 3);
   const double share = double(c.folded) / double(c.frames);
   std::printf("[ KNOWN FAILURE ] 85_02 on the MakeHuman body, motion transferred, %zu frames: %zu with inverted "
-              "triangles (%.1f %%; bar 1 %%, ceiling %.0f %%), worst %zu (frame %lld; bar 2), edge stretch %.2fx "
-              "(bar 3x), squash %.2fx (bar 3x, ceiling %.1fx)\n",
+              "triangles (%.1f %%; bar 1 %%, ceiling %.1f %%), worst %zu (frame %lld; bar 2), edge stretch %.2fx "
+              "(bar 3x), squash %.2fx (bar 3x)\n",
               c.frames, c.folded, 100 * share, 100 * kClipFoldedShareCeiling, c.worst, static_cast<long long>(c.worst_frame),
-              c.stretch, c.squash, kClipSquashCeiling);
+              c.stretch, c.squash);
   ::testing::Test::RecordProperty("known_failure", "85_02: " + std::to_string(c.folded) + " frames with folds");
   EXPECT_EQ(c.fell_back, 0u);
   EXPECT_EQ(c.disagree, 0u) << "the product's fold count and the tests' judge disagree";
   EXPECT_LE(c.worst, 2u) << "the bar: at most 2 inverted triangles on any frame";
   EXPECT_LE(c.stretch, 3.0) << "the bar: no edge stretched beyond 3x";
   EXPECT_LE(share, kClipFoldedShareCeiling) << "more folded frames than on 2026-12-21: a regression";
-  EXPECT_LE(c.squash, kClipSquashCeiling) << "more squash than on 2026-12-21: a regression";
+  EXPECT_LE(c.squash, 3.0) << "the bar: no edge squashed beyond 3x";
   // The transfer switched off (the raw markers pinned): a few frames already stretch an edge far
   // past the bar, the targets being another person's proportions.
   const ClipStats raw = play_clip(s, false, 90);
