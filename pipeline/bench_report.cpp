@@ -286,6 +286,8 @@ std::string bench_report_text(const BenchReport& r) {
   out += line;
   for (const BenchConfig& c : r.configs) {
     const StageMs& s = c.stage_mean_ms;
+    char render[64] = "";
+    if (r.render && c.method == "boneless") std::snprintf(render, sizeof render, ", render median %.2f ms", c.render_ms.median);
     std::snprintf(line, sizeof line,
                   "%-9s %2u thr: median %.2f ms, p95 %.2f, p99 %.2f, max %.2f; stages place %.2f coarse %.2f optimise %.2f "
                   "fine %.2f energy %.2f other %.2f; CPU median %.2f ms; %.0f MB\n",
@@ -297,9 +299,7 @@ std::string bench_report_text(const BenchReport& r) {
                   "dihedral change %.4f rad%s\n",
                   c.max_folds, c.mean_folds, c.frames_with_folds, c.max_stretch, c.max_squash, c.mean_edge_change,
                   c.mean_dihedral_change,
-                  r.render && c.method == "boneless"
-                      ? (", render median " + std::to_string(c.render_ms.median) + " ms").c_str()
-                      : "");
+                  render);
     out += line;
   }
   for (const auto& s : r.scaling) {

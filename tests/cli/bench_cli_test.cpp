@@ -92,6 +92,21 @@ TEST(BenchCli, TextSummaryByDefault) {
   EXPECT_NE(r.out.find("load"), std::string::npos) << r.out;
 }
 
+// --render: every frame drawn offscreen and timed, the Vulkan device named (skipped without one).
+TEST(BenchCli, RenderTimesEveryFrameOffscreen) {
+  // lavapipe's bytes "leaked" after vkDestroyInstance under ASan (ENVIRONMENT.md).
+  auto r = run_command("ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 " +
+                       bench("--threads 1 --frames 0:4 --warmup 0 --render --size 64x48 --json"));
+  if (r.exit_code == 1 && r.err.find("Vulkan") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["render"]["width"], 64);
+  EXPECT_EQ(j["render"]["height"], 48);
+  EXPECT_FALSE(j["machine"]["vulkan_device"].get<std::string>().empty());
+  ASSERT_EQ(j["configs"][0]["per_frame"]["render_ms"].size(), 4u);
+  for (const auto& ms : j["configs"][0]["per_frame"]["render_ms"]) EXPECT_GT(ms.get<double>(), 0.0);
+}
+
 // Every bad input: exit 2, one line, and an existing output left as it was.
 TEST(BenchCli, BadInputFailsCleanly) {
   const Scene& s = scene();
