@@ -17,7 +17,7 @@ boneless_test(NAME cli_bench_test SOURCES bench_cli_test.cpp
   LIBS boneless::assets boneless::meshio boneless::mocap_io boneless::runtime nlohmann_json::nlohmann_json LABELS cli)
 target_compile_definitions(cli_bench_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
 add_dependencies(cli_bench_test boneless)
-boneless_test(NAME cli_bench_real_test SOURCES bench_cli_real_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli real)
+boneless_test(NAME cli_bench_real_test SOURCES bench_cli_real_test.cpp LIBS nlohmann_json::nlohmann_json LABELS real)
 target_compile_definitions(cli_bench_real_test PRIVATE BONELESS_EXE="$<TARGET_FILE:boneless>")
 add_dependencies(cli_bench_real_test boneless)
 # `map --scan` and the `--png` preview's content (decoded with stb_image) on generated data.
