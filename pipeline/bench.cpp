@@ -73,6 +73,7 @@ struct Targets {
   std::vector<std::vector<std::uint8_t>> valid;
   std::size_t matched = 0;
   bool motion_transfer = false;
+  double soft_misfit = 0;  // what the player's ClipSource sets on the decoder for this clip
   double rate = 0;
   BoundingBox box;
   std::vector<std::string> warnings;
@@ -126,6 +127,8 @@ Targets retarget_clip(const solver::Rig& rig, const BenchOptions& options) {
     anchors = mocap::bind_to_skin(*bvh, std::move(anchors), ro);
   } else {
     ro.transfer_motion = options.transfer_motion;
+    // With the transfer the player lets a marker the body still cannot reach give way (ClipSource).
+    if (options.transfer_motion) t.soft_misfit = ClipSourceOptions{}.capture_soft_misfit;
   }
   mocap::Retargeter retargeter(*stream, std::move(anchors), ro);
   t.motion_transfer = retargeter.motion_transfer() != nullptr;
@@ -372,6 +375,7 @@ BenchReport run_bench(const BenchOptions& o) {
   r.warmup = o.warmup;
   r.repeat = o.repeat;
   r.motion_transfer = t.motion_transfer;
+  r.soft_misfit = t.soft_misfit;
   r.decoder_energy = solver::DecoderSettings{}.energy == solver::ShapeEnergy::kArap ? "arap" : "mean-value";
   r.baseline = o.baseline;
   r.render = o.render;
@@ -474,6 +478,7 @@ BenchReport run_bench(const BenchOptions& o) {
     ds.threads = threads;
     const auto t0 = Clock::now();
     solver::Decoder decoder(rig, ds);
+    if (t.soft_misfit > 0) decoder.set_soft_misfit(t.soft_misfit);
     c.setup_ms = ms_since(t0);
     Solve solve = [&](std::size_t i, BenchFrame& f) {
       const solver::FrameReport& rep = decoder.decode(t.targets[i], t.valid[i]);

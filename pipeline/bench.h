@@ -101,6 +101,7 @@ struct BenchReport {
   int warmup = 0, repeat = 1;
   std::string decoder_energy;    // "arap" or "mean-value": the decoder's default energy
   bool motion_transfer = false;  // the retargeter carried the markers to the character's proportions
+  double soft_misfit = 0;        // the decoder's soft markers (fraction of the diagonal; 0: all held), as play sets it
   std::string baseline;          // "", "arap" or "laplacian"
   std::string baseline_impl;     // which implementation, in words (e.g. eval's own ARAP, not CGAL)
   std::string baseline_budget;   // how the baseline's time per frame was set

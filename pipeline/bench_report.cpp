@@ -132,7 +132,7 @@ std::string bench_report_json(const BenchReport& r) {
                  {"clip_rate", r.clip_rate}};
   j["warmup"] = r.warmup;
   j["repeat"] = r.repeat;
-  j["decoder"] = {{"energy", r.decoder_energy}};
+  j["decoder"] = {{"energy", r.decoder_energy}, {"soft_misfit", r.soft_misfit}};
   j["retarget"] = {{"motion_transfer", r.motion_transfer}};
   j["baseline"] = r.baseline.empty() ? json(nullptr)
                                      : json{{"method", r.baseline}, {"implementation", r.baseline_impl}, {"budget", r.baseline_budget}};
@@ -182,6 +182,7 @@ BenchReport parse_bench_report(std::string_view text, const std::string& file) {
   r.warmup = int(rd.num(j, "warmup", ""));
   r.repeat = int(rd.num(j, "repeat", ""));
   r.decoder_energy = rd.str(rd.at(j, "decoder", ""), "energy", "decoder");
+  r.soft_misfit = rd.num(rd.at(j, "decoder", ""), "soft_misfit", "decoder");
   if (const json& mt = rd.at(rd.at(j, "retarget", ""), "motion_transfer", "retarget"); mt.is_boolean())
     r.motion_transfer = mt.get<bool>();
   else
