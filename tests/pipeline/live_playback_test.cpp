@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <thread>
 #include <unistd.h>
 
@@ -85,11 +86,13 @@ TEST(LivePlayback, LiveFramesAreTheFilePlaybacksFrames) {
   ASSERT_NE(live_source->live(), nullptr);
   EXPECT_EQ(live_source->frame_count(), 40u);
 
-  pipeline::PlaybackRequest file;
-  file.rig = scene().rig;
-  file.clip = scene().clip;
-  file.print_warnings = false;
-  auto file_source = pipeline::make_clip_source(file);
+  // The file's playback as make_clip_source builds it, less the motion transfer, which a live
+  // stream does not get (its calibration samples frames across the whole clip).
+  pipeline::ClipSourceOptions file_options;
+  file_options.transfer_motion = false;
+  file_options.decoder.threads = std::max(1u, std::thread::hardware_concurrency());
+  auto file_source = std::make_unique<pipeline::ClipSource>(
+      std::make_shared<const solver::Rig>(solver::load_rig(scene().rig)), scene().clip, file_options);
 
   runtime::SourceFrame a, b;
   std::uint32_t previous = 0;
