@@ -68,6 +68,7 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, std::unique_ptr<m
                        const std::filesystem::path& clip, ClipSourceOptions options)
     : rig_(std::move(rig)), stream_(std::move(stream)), decoder_(rig_, options.decoder) {
   live_ = dynamic_cast<const mocap::LiveMarkerStream*>(stream_.get());
+  soft_misfit_ = options.decoder.soft_misfit;
   // The reader's own warnings first (a truncated file, a header that disagrees with its
   // parameters): every command that plays or exports the clip passes them on to the user.
   const std::vector<std::string>* reader_warnings = nullptr;
@@ -119,6 +120,7 @@ ClipSource::ClipSource(std::shared_ptr<const solver::Rig> rig, std::unique_ptr<m
   if (options.transfer_motion && dynamic_cast<const mocap::C3dMarkerStream*>(stream_.get())) {
     options.retarget.transfer_motion = true;
     if (options.decoder.soft_misfit == 0) decoder_.set_soft_misfit(options.capture_soft_misfit);
+    soft_misfit_ = options.decoder.soft_misfit == 0 ? options.capture_soft_misfit : options.decoder.soft_misfit;
   }
   retargeter_ = std::make_unique<mocap::Retargeter>(*stream_, std::move(bindings), options.retarget);
   for (const auto& w : retargeter_->warnings()) warnings_.push_back(w);

@@ -92,6 +92,9 @@ class ClipSource : public runtime::FrameSource {
   const std::vector<DecodeRecord>& records() const { return records_; }
   // The live stream when the source reads one (its drop and latency statistics), else null.
   const mocap::LiveMarkerStream* live() const { return live_; }
+  // The soft-marker misfit the decoder uses (DecoderSettings::soft_misfit; capture_soft_misfit with
+  // the motion transfer): decode this source's targets with it to reproduce its frames.
+  double soft_misfit() const { return soft_misfit_; }
   const solver::Rig& rig() const { return *rig_; }
   std::size_t matched_markers() const { return matched_; }
 
@@ -101,6 +104,7 @@ class ClipSource : public runtime::FrameSource {
   std::shared_ptr<const solver::Rig> rig_;
   std::unique_ptr<mocap::MarkerStream> stream_;
   const mocap::LiveMarkerStream* live_ = nullptr;
+  double soft_misfit_ = 0;
   std::unique_ptr<mocap::Retargeter> retargeter_;
   solver::Decoder decoder_;
   std::vector<int> binding_of_marker_;  // rig marker -> retargeter binding, or -1

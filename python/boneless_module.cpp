@@ -82,7 +82,7 @@ struct PyRig {
 };
 
 FloatArray decode(const PyRig& r, FloatArray targets, std::optional<py::array_t<bool, py::array::c_style | py::array::forcecast>> valid,
-                  unsigned threads) {
+                  unsigned threads, double soft_misfit) {
   const solver::Rig& rig = *r.rig;
   const std::size_t M = rig.marker_count();
   if (targets.ndim() != 3 || std::size_t(targets.shape(1)) != M || targets.shape(2) != 3)
@@ -99,6 +99,7 @@ FloatArray decode(const PyRig& r, FloatArray targets, std::optional<py::array_t<
     py::gil_scoped_release release;
     solver::DecoderSettings settings;
     settings.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+    settings.soft_misfit = soft_misfit;
     solver::Decoder decoder(r.rig, settings);
     std::vector<Vec3f> frame_targets(M);
     std::vector<std::uint8_t> frame_valid;
@@ -146,6 +147,7 @@ class PyClip {
     warn_all(source_->warnings());
   }
   const std::vector<std::string>& warnings() const { return source_->warnings(); }
+  double soft_misfit() const { return source_->soft_misfit(); }
   std::size_t frame_count() const { return source_->frame_count(); }
   double rate() const { return source_->frame_rate(); }
   // The frame's marker targets as the decoder received them. The clip source hands out the held
@@ -211,8 +213,10 @@ PYBIND11_MODULE(boneless, m) {
         return t;
       })
       .def("decode", &decode, py::arg("targets"), py::arg("valid") = py::none(), py::arg("threads") = 0u,
+           py::arg("soft_misfit") = 0.0,
            "Decodes frames [F, M, 3] of marker targets (model space, rig marker order) into [F, V, 3] vertex "
-           "positions, in order, warm-starting each frame from the previous one.");
+           "positions, in order, warm-starting each frame from the previous one. soft_misfit: markers give way "
+           "beyond this fraction of the diagonal (Clip.soft_misfit reproduces a clip's playback).");
 
   m.def("read_c3d", [](const std::filesystem::path& p) {
         if (p.extension() != ".c3d" && p.extension() != ".C3D") throw InputError(p.string(), "", "not a .c3d file");
@@ -236,6 +240,7 @@ PYBIND11_MODULE(boneless, m) {
       .def_property_readonly("frame_count", &PyClip::frame_count)
       .def_property_readonly("rate", &PyClip::rate)
       .def_property_readonly("warnings", &PyClip::warnings)
+      .def_property_readonly("soft_misfit", &PyClip::soft_misfit)
       .def("targets", &PyClip::targets, py::arg("frame"))
       .def("positions", &PyClip::positions, py::arg("frame"));
   m.def("export", [](const std::filesystem::path& rig, const std::filesystem::path& clip, const std::filesystem::path& out,

@@ -181,7 +181,9 @@ class Clip85_02(unittest.TestCase):
         self.assertEqual(clip.frame_count, exported.shape[0])
         targets, ok = zip(*(clip.targets(i) for i in range(clip.frame_count)))
         rig = boneless.Rig.load(rig_path)
-        decoded = rig.decode(np.stack(targets), np.stack(ok), threads=2)
+        # As export decodes them: with the soft markers the clip's decoder uses (motion transfer).
+        self.assertGreater(clip.soft_misfit, 0.0)
+        decoded = rig.decode(np.stack(targets), np.stack(ok), threads=2, soft_misfit=clip.soft_misfit)
         diag = np.linalg.norm(rig.rest_positions.max(0) - rig.rest_positions.min(0))
         err = np.abs(decoded - exported).max() / diag
         print(f"85_02: {exported.shape[0]} frames x {exported.shape[1]} vertices, max |python - export| = {err:.2e} of the diagonal")
